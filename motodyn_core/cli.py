@@ -1,0 +1,188 @@
+"""``python -m motodyn_core``: the scriptable face of the core.
+
+Subcommands print JSON or CSV on stdout. Bad input exits with status 2 and one
+line on stderr, never a traceback. Column names and flags are a public
+interface: extend, never rename.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import sys
+
+import numpy as np
+
+from . import tables
+from .errors import ValidationError
+from .gearing import gearing_table
+from .presets import ducati_848
+from .rectilinear import AccelerationOptions, compute_metrics, simulate
+from .setup import RPM, Setup, setup_from_json, setup_to_json
+from .turning import turn
+from .tyre import parse_tyre_code
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, status 2
+        raise ValidationError(f"{self.prog}: {message}")
+
+
+def _load_setup(path: str | None) -> Setup:
+    if path is None:
+        return ducati_848()
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read(1 << 20)
+    except OSError as exc:
+        raise ValidationError(f"cannot read setup file {path}: {exc.strerror}") from None
+    try:
+        return setup_from_json(raw)
+    except ValidationError as exc:
+        raise ValidationError(f"setup file {path}: {exc}") from None
+
+
+def _float_list(text: str, name: str) -> np.ndarray:
+    """``a,b,c`` or ``start:stop:step`` (stop included when on the grid)."""
+    try:
+        if ":" in text:
+            parts = [float(x) for x in text.split(":")]
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, step = parts
+            if not all(math.isfinite(x) for x in parts) or step <= 0 or stop < start:
+                raise ValidationError(f"--{name} {text}: need start:stop:step with step > 0 and stop >= start")
+            n = int(math.floor((stop - start) / step + 1e-9)) + 1
+            if n > 100_000:
+                raise ValidationError(f"--{name} {text}: {n} values; allowed at most 100000")
+            return start + step * np.arange(n)
+        vals = [float(x) for x in text.split(",") if x.strip()]
+        if not vals:
+            raise ValueError
+        return np.array(vals)
+    except ValueError:
+        raise ValidationError(f"--{name} {text!r}: expected numbers like 1,2,3 or 1:10:0.5") from None
+
+
+def _cmd_tyre(args) -> str:
+    t = parse_tyre_code(args.code)
+    return json.dumps({"code": args.code, **t.as_mm()}, indent=2)
+
+
+def _cmd_setup(args) -> str:
+    return setup_to_json(_load_setup(args.setup))
+
+
+def _accel_options(args) -> AccelerationOptions:
+    base = AccelerationOptions.all_off() if args.all_off else AccelerationOptions()
+    changes = {"start_gear": args.gear, "duration": args.duration, "time_step": args.time_step}
+    for flag, field in (("shift", "shifting"), ("traction", "traction_limit"),
+                        ("wheelie_limit", "wheelie_limit"), ("rev_limiter", "rev_limiter"),
+                        ("clutch", "clutch_launch"), ("losses", "driveline_losses"),
+                        ("consistent_loads", "consistent_loads")):
+        val = getattr(args, flag)
+        if val is not None:
+            changes[field] = val
+    if args.shift_rpm is not None:
+        changes["shift_speed"] = args.shift_rpm * RPM
+        changes.setdefault("shifting", True)
+    if args.launch_rpm is not None:
+        changes["launch_speed"] = args.launch_rpm * RPM
+        changes.setdefault("clutch_launch", True)
+    if args.mu is not None:
+        changes["friction_coefficient"] = args.mu
+    if args.shift_time is not None:
+        changes["shift_time"] = args.shift_time
+    return dataclasses.replace(base, **changes)
+
+
+def _cmd_accel(args) -> str:
+    setup = _load_setup(args.setup)
+    opts = _accel_options(args)
+    run = simulate(setup, args.variant, gear=args.gear, options=opts)
+    if args.metrics:
+        rec = {"variant": run.variant, "setup": run.setup_name, "gear": args.gear,
+               **tables.metrics_record(compute_metrics(run))}
+        return json.dumps(rec, indent=2)
+    return tables.to_csv(tables.acceleration_columns(run)).rstrip("\n")
+
+
+def _cmd_gearing(args) -> str:
+    setup = _load_setup(args.setup)
+    return tables.to_csv(tables.gearing_columns(gearing_table(setup))).rstrip("\n")
+
+
+def _cmd_turn(args) -> str:
+    setup = _load_setup(args.setup)
+    roll = np.radians(_float_list(args.roll, "roll"))
+    steer = np.radians(_float_list(args.steer, "steer"))
+    if roll.size * steer.size > 1_000_000:
+        raise ValidationError(f"{roll.size * steer.size} points requested; allowed at most 1000000")
+    res = turn(setup, roll[:, None], steer[None, :], args.variant)
+    return tables.to_csv(tables.turning_columns(res)).rstrip("\n")
+
+
+def _bool_flag(p, name: str, dest: str, help_on: str) -> None:
+    p.add_argument(f"--{name}", dest=dest, action="store_true", default=None, help=help_on)
+    p.add_argument(f"--no-{name}", dest=dest, action="store_false", default=None)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="python -m motodyn_core",
+                description="Motorcycle models of the thesis, as published and corrected.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    t = sub.add_parser("tyre", help="tyre dimensions from a size code (JSON)")
+    t.add_argument("code", help="e.g. 180/55-17 or '180/55 ZR17'")
+    t.set_defaults(func=_cmd_tyre)
+
+    s = sub.add_parser("setup", help="print a setup as JSON (the Ducati 848 by default)")
+    s.add_argument("--setup", metavar="FILE")
+    s.set_defaults(func=_cmd_setup)
+
+    a = sub.add_parser("accel", help="acceleration run as CSV (or --metrics JSON)")
+    a.add_argument("--gear", type=int, default=1, help="gear (published) or start gear (corrected)")
+    a.add_argument("--variant", choices=["published", "corrected"], default="corrected")
+    a.add_argument("--setup", metavar="FILE")
+    a.add_argument("--metrics", action="store_true", help="print metrics as JSON instead")
+    a.add_argument("--duration", type=float, default=30.0, help="simulated time [s]")
+    a.add_argument("--time-step", type=float, default=0.01, help="output interval [s]")
+    a.add_argument("--all-off", action="store_true", help="corrected model with every extension off")
+    _bool_flag(a, "shift", "shift", "shift up through the gears")
+    a.add_argument("--shift-rpm", type=float, help="shift at this engine speed (default: best thrust)")
+    a.add_argument("--shift-time", type=float, help="zero-thrust time per shift [s]")
+    _bool_flag(a, "traction", "traction", "limit thrust to mu times the rear load")
+    a.add_argument("--mu", type=float, help="tyre-road friction coefficient")
+    _bool_flag(a, "wheelie-limit", "wheelie_limit", "trim thrust so the front load stays >= 0")
+    _bool_flag(a, "rev-limiter", "rev_limiter", "cut power at the rev limit")
+    _bool_flag(a, "clutch", "clutch", "clutch-slip launch at --launch-rpm")
+    a.add_argument("--launch-rpm", type=float, help="engine speed held while the clutch slips")
+    _bool_flag(a, "losses", "losses", "driveline efficiency of the setup")
+    _bool_flag(a, "consistent-loads", "consistent_loads", "front load with f_w h, not Table 4's 0.01 h")
+    a.set_defaults(func=_cmd_accel)
+
+    g = sub.add_parser("gearing", help="per-gear table as CSV")
+    g.add_argument("--setup", metavar="FILE")
+    g.set_defaults(func=_cmd_gearing)
+
+    r = sub.add_parser("turn", help="steady turning over roll x steer as CSV")
+    r.add_argument("--roll", required=True, help="roll angles [deg]: 30 or 20,30 or 10:40:5")
+    r.add_argument("--steer", required=True, help="steering angles [deg]: list or start:stop:step")
+    r.add_argument("--variant", choices=["published", "corrected"], default="corrected")
+    r.add_argument("--setup", metavar="FILE")
+    r.set_defaults(func=_cmd_turn)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    try:
+        args = build_parser().parse_args(argv)
+        out = args.func(args)
+    except ValidationError as exc:
+        print(f"error: {exc}".replace("\n", " "), file=sys.stderr)
+        return 2
+    sys.stdout.write(out + "\n")
+    return 0

@@ -1,0 +1,441 @@
+"""Setups as data: frozen, validated parameter sets that round-trip through JSON.
+
+Every number is SI (m, kg, s, rad, N, W); every field declares its unit and its
+allowed range in its metadata, and :class:`_Params.__post_init__` checks them all
+in one place. Cross-field checks (centre of gravity inside the wheelbase, tyre
+section below the centre of gravity, gear ratios in order) live in the
+``_check`` hook of the class that owns both fields.
+
+The thesis's Ducati 848 (Tables 1, 5 and 9) is in :mod:`motodyn_core.presets`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from .errors import ValidationError
+from .tyre import parse_tyre_code
+
+__all__ = ["Vehicle", "Engine", "Transmission", "Tyres", "Cornering", "Setup",
+           "RPM", "CV", "setup_from_json", "setup_to_json"]
+
+#: One revolution per minute in rad/s.
+RPM = 2.0 * math.pi / 60.0
+#: One metric horsepower (CV) in W, as the thesis uses it (Table 2).
+CV = 735.5
+
+
+def _num(unit: str, lo: float, hi: float, doc: str, *, lo_open: bool = False,
+         hi_open: bool = False, integer: bool = False) -> Any:
+    """A numeric field with its unit, range and description in metadata."""
+    return field(metadata={"unit": unit, "lo": lo, "hi": hi, "lo_open": lo_open,
+                           "hi_open": hi_open, "integer": integer, "doc": doc})
+
+
+def _fmt(x: float) -> str:
+    return f"{x:g}"
+
+
+def _range_text(md: dict) -> str:
+    left = "(" if md["lo_open"] else "["
+    right = ")" if md["hi_open"] else "]"
+    return f"{left}{_fmt(md['lo'])}, {_fmt(md['hi'])}{right} {md['unit']}".rstrip()
+
+
+def check_number(name: str, value: Any, md: dict) -> float | int:
+    """Validate one scalar against its field metadata; return it as float or int.
+
+    Raises
+    ------
+    ValidationError
+        Naming the field, the value, its unit and the allowed range.
+    """
+    allowed = _range_text(md)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        try:
+            import numpy as np  # numpy scalars are accepted, nothing else
+            ok = isinstance(value, (np.integer, np.floating))
+        except ImportError:  # pragma: no cover
+            ok = False
+        if not ok:
+            raise ValidationError(
+                f"{name} must be a number, got {type(value).__name__} {value!r}; "
+                f"allowed {allowed}", field=name, value=value, unit=md["unit"], allowed=allowed)
+    if md["integer"]:
+        if float(value) != int(value):
+            raise ValidationError(f"{name} = {value!r} must be a whole number; allowed {allowed}",
+                                  field=name, value=value, unit=md["unit"], allowed=allowed)
+        value = int(value)
+    else:
+        value = float(value)
+    if not math.isfinite(value):
+        raise ValidationError(f"{name} = {value!r} is not a finite number; allowed {allowed}",
+                              field=name, value=value, unit=md["unit"], allowed=allowed)
+    lo, hi = md["lo"], md["hi"]
+    below = value <= lo if md["lo_open"] else value < lo
+    above = value >= hi if md["hi_open"] else value > hi
+    if below or above:
+        raise ValidationError(
+            f"{name} = {_fmt(value)} {md['unit']} is out of range: allowed {allowed}".replace("  ", " "),
+            field=name, value=value, unit=md["unit"], allowed=allowed)
+    return value
+
+
+class _Params:
+    """Base of every parameter dataclass: validation in one place."""
+
+    _section = ""
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            if "unit" in f.metadata:
+                v = check_number(f"{self._section}.{f.name}", getattr(self, f.name), f.metadata)
+                object.__setattr__(self, f.name, v)
+        self._check()
+
+    def _check(self) -> None:
+        """Cross-field checks; subclasses override."""
+
+    def _fail(self, name: str, value: Any, unit: str, allowed: str, why: str) -> None:
+        raise ValidationError(f"{self._section}.{name} = {value!r} {unit}: {why}; allowed {allowed}",
+                              field=f"{self._section}.{name}", value=value, unit=unit,
+                              allowed=allowed)
+
+    def to_dict(self) -> dict:
+        """Plain JSON-ready dict of this section (tuples become lists)."""
+        out = {}
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            out[f.name] = [list(x) if isinstance(x, tuple) else x for x in v] \
+                if isinstance(v, tuple) else v
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Any):
+        """Build the section from a dict with exactly its keys (see :func:`_exact_keys`)."""
+        names = [f.name for f in dataclasses.fields(cls)]
+        _exact_keys(cls._section, data, names)
+        return cls(**{n: data[n] for n in names})
+
+
+def _exact_keys(section: str, data: Any, names: list[str]) -> None:
+    """Reject anything but a dict with exactly ``names`` as keys, naming the culprits."""
+    where = section or "setup"
+    if not isinstance(data, dict):
+        raise ValidationError(f"{where} must be a JSON object, got {type(data).__name__}",
+                              field=where, value=data)
+    unknown = sorted(str(k) for k in data if k not in names)
+    missing = [n for n in names if n not in data]
+    if unknown or missing:
+        parts = []
+        if unknown:
+            parts.append("unknown key(s) " + ", ".join(f"{where}.{k}" for k in unknown))
+        if missing:
+            parts.append("missing key(s) " + ", ".join(f"{where}.{k}" for k in missing))
+        raise ValidationError(f"{where}: " + "; ".join(parts), field=where)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Vehicle(_Params):
+    """Motorcycle and rider for rectilinear motion (thesis 1.2-1.5, Table 5)."""
+
+    _section = "vehicle"
+    mass: float = _num("kg", 50.0, 1000.0, "Mass of motorcycle and rider")
+    wheelbase: float = _num("m", 0.8, 2.5, "Wheelbase p")
+    cg_height: float = _num("m", 0.1, 1.5, "Height h of the centre of gravity")
+    cg_from_rear: float = _num("m", 0.0, 2.5, "Distance b of the centre of gravity ahead of the "
+                               "rear contact point", lo_open=True, hi_open=True)
+    drag_area: float = _num("m^2", 0.05, 2.0, "Drag area C_D*A")
+    air_density: float = _num("kg/m^3", 0.5, 1.5, "Air density rho")
+    rolling_coefficient: float = _num("", 0.0, 0.1, "Rolling-resistance coefficient f_w")
+    rear_rolling_radius: float = _num("m", 0.15, 0.6, "Rolling radius of the rear tyre")
+    gravity: float = _num("m/s^2", 9.0, 10.5, "Gravitational acceleration g")
+
+    def _check(self) -> None:
+        if self.cg_from_rear >= self.wheelbase:
+            self._fail("cg_from_rear", self.cg_from_rear, "m", f"(0, {self.wheelbase:g}) m",
+                       "the centre of gravity must lie between the wheel contacts "
+                       f"(wheelbase {self.wheelbase:g} m)")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Engine(_Params):
+    """Full-throttle power curve as breakpoints, linear in between (thesis 1.3, Table 1).
+
+    ``speeds`` are engine speeds [rad/s], strictly increasing; ``powers`` the power
+    at each [W]. Above the last breakpoint the last segment continues (the thesis
+    needs that, see MODEL.md section 2); the rev limiter caps the corrected model.
+    """
+
+    _section = "engine"
+    speeds: tuple[float, ...] = field(metadata={"doc": "Engine speed breakpoints [rad/s]"})
+    powers: tuple[float, ...] = field(metadata={"doc": "Power at each breakpoint [W]"})
+    rev_limit: float = _num("rad/s", 100.0, 3000.0, "Rev limiter engine speed")
+
+    def __post_init__(self) -> None:
+        speeds = self._series("speeds", self.speeds, "rad/s", 0.0, 3000.0)
+        powers = self._series("powers", self.powers, "W", 0.0, 2.0e6)
+        if len(speeds) != len(powers):
+            self._fail("powers", list(self.powers), "W", f"{len(speeds)} values",
+                       f"needs one power per engine speed ({len(speeds)} speeds, "
+                       f"{len(powers)} powers)")
+        if len(speeds) < 2:
+            self._fail("speeds", list(self.speeds), "rad/s", "at least 2 breakpoints",
+                       "a power curve needs at least two breakpoints")
+        for i in range(1, len(speeds)):
+            if speeds[i] <= speeds[i - 1]:
+                self._fail("speeds", list(self.speeds), "rad/s", "strictly increasing values",
+                           f"breakpoint {i} ({speeds[i]:g}) is not above breakpoint {i - 1} "
+                           f"({speeds[i - 1]:g})")
+        if max(powers) <= 0.0:
+            self._fail("powers", list(self.powers), "W", "at least one positive value",
+                       "the engine must deliver some power")
+        object.__setattr__(self, "speeds", speeds)
+        object.__setattr__(self, "powers", powers)
+        super().__post_init__()
+
+    def _series(self, name: str, values: Any, unit: str, lo: float, hi: float) -> tuple:
+        if isinstance(values, (str, bytes, dict)) or not hasattr(values, "__iter__"):
+            self._fail(name, values, unit, "a list of numbers", "must be a list")
+        md = {"unit": unit, "lo": lo, "hi": hi, "lo_open": False, "hi_open": False,
+              "integer": False}
+        return tuple(check_number(f"{self._section}.{name}[{i}]", v, md)
+                     for i, v in enumerate(values))
+
+    def _check(self) -> None:
+        if self.rev_limit <= self.speeds[0]:
+            self._fail("rev_limit", self.rev_limit, "rad/s", f"above {self.speeds[0]:g} rad/s",
+                       "the rev limit must lie above the first breakpoint")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Transmission(_Params):
+    """Gearbox, primary and final drive (thesis Figure 12, Table 2).
+
+    ``gears`` are (driven, driving) tooth pairs, first gear first; the ratios
+    must fall from gear to gear.
+    """
+
+    _section = "transmission"
+    gears: tuple[tuple[int, int], ...] = field(metadata={"doc": "Gear tooth pairs (driven, driving)"})
+    primary_ratio: float = _num("", 0.5, 5.0, "Primary drive ratio")
+    front_sprocket: int = _num("teeth", 8, 30, "Front (gearbox) sprocket", integer=True)
+    rear_sprocket: int = _num("teeth", 20, 80, "Rear (wheel) sprocket", integer=True)
+    efficiency: float = _num("", 0.5, 1.0, "Driveline efficiency (used by the corrected model only)")
+
+    def __post_init__(self) -> None:
+        gears = self.gears
+        if isinstance(gears, (str, bytes, dict)) or not hasattr(gears, "__iter__"):
+            self._fail("gears", gears, "teeth", "a list of [driven, driving] pairs", "must be a list")
+        md = {"unit": "teeth", "lo": 5, "hi": 100, "lo_open": False, "hi_open": False,
+              "integer": True}
+        pairs = []
+        for i, pair in enumerate(gears):
+            if isinstance(pair, (str, bytes, dict)) or not hasattr(pair, "__len__") or len(pair) != 2:
+                self._fail(f"gears[{i}]", pair, "teeth", "[driven, driving]",
+                           "each gear is a pair of tooth counts")
+            pairs.append((check_number(f"transmission.gears[{i}][0]", pair[0], md),
+                          check_number(f"transmission.gears[{i}][1]", pair[1], md)))
+        if not 1 <= len(pairs) <= 8:
+            self._fail("gears", gears, "teeth", "1 to 8 gears", f"has {len(pairs)} gears")
+        object.__setattr__(self, "gears", tuple(pairs))
+        super().__post_init__()
+
+    def _check(self) -> None:
+        r = self.gear_ratios
+        for i in range(1, len(r)):
+            if r[i] >= r[i - 1]:
+                self._fail("gears", [list(g) for g in self.gears], "teeth",
+                           "ratios falling from first gear to top gear",
+                           f"gear {i + 1} ratio {r[i]:.4f} is not below gear {i} ratio {r[i - 1]:.4f}")
+
+    @property
+    def gear_ratios(self) -> tuple[float, ...]:
+        """Gearbox ratio of each gear, driven/driving. [-]"""
+        return tuple(a / b for a, b in self.gears)
+
+    @property
+    def final_ratio(self) -> float:
+        """Final drive ratio, rear/front sprocket. [-]"""
+        return self.rear_sprocket / self.front_sprocket
+
+    def overall_ratio(self, gear: int) -> float:
+        """Engine revolutions per rear-wheel revolution in ``gear`` (1-based). [-]"""
+        if not 1 <= gear <= len(self.gears):
+            raise ValidationError(f"gear = {gear!r} does not exist: allowed 1 to {len(self.gears)}",
+                                  field="gear", value=gear, allowed=f"1 to {len(self.gears)}")
+        return self.gear_ratios[gear - 1] * self.primary_ratio * self.final_ratio
+
+
+@dataclass(frozen=True, kw_only=True)
+class Tyres(_Params):
+    """Tyre size codes (thesis 1.1), e.g. ``"180/55 ZR17"``."""
+
+    _section = "tyres"
+    front: str = field(metadata={"doc": "Front tyre size code"})
+    rear: str = field(metadata={"doc": "Rear tyre size code"})
+
+    def _check(self) -> None:
+        for name in ("front", "rear"):
+            code = getattr(self, name)
+            if not isinstance(code, str):
+                self._fail(name, code, "", "a size code such as 180/55-17", "must be text")
+            try:
+                parse_tyre_code(code)
+            except ValidationError as exc:
+                raise ValidationError(f"tyres.{name}: {exc}", field=f"tyres.{name}",
+                                      value=code, allowed=exc.allowed) from None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Cornering(_Params):
+    """Steady-turning data (thesis 2.1.2, Table 9 and the listing of steadyturning.m).
+
+    Stiffnesses are force per radian (MODEL.md erratum 1). The wheelbase, air
+    density and drag area come from :class:`Vehicle`.
+    """
+
+    _section = "cornering"
+    trail: float = _num("m", 0.0, 0.3, "Trail a")
+    caster: float = _num("rad", 0.0, math.radians(45.0), "Caster angle epsilon")
+    steering_lock: float = _num("rad", math.radians(5.0), math.radians(60.0), "Steering lock")
+    front_mass: float = _num("kg", 1.0, 100.0, "Front assembly mass M_f")
+    front_cg_offset: float = _num("m", -0.2, 0.2, "Front assembly centre ahead of the steering axis e")
+    front_cg_height: float = _num("m", 0.0, 1.5, "Front assembly centre height h_f")
+    front_roll_inertia: float = _num("kg*m^2", 0.0, 20.0, "Front assembly I_xf")
+    front_yaw_inertia: float = _num("kg*m^2", 0.0, 20.0, "Front assembly I_zf")
+    steering_damping: float = _num("N*m*s/rad", 0.0, 100.0, "Steering damper c (no effect in steady state)")
+    front_wheel_radius: float = _num("m", 0.15, 0.6, "Front wheel radius R_f")
+    front_wheel_inertia: float = _num("kg*m^2", 0.0, 5.0, "Front wheel spin inertia I_wf")
+    front_cornering_stiffness: float = _num("N/rad", 100.0, 1.0e6, "Front cornering stiffness K_lambda_f")
+    front_camber_stiffness: float = _num("N/rad", 0.0, 1.0e6, "Front camber stiffness K_phi_f")
+    rear_mass: float = _num("kg", 30.0, 1000.0, "Rear assembly mass M_r (with rider)")
+    rear_cg_from_rear: float = _num("m", 0.0, 2.5, "Rear assembly centre ahead of the rear contact b_r",
+                                    lo_open=True, hi_open=True)
+    rear_cg_height: float = _num("m", 0.1, 1.5, "Rear assembly centre height h_r")
+    rear_roll_inertia: float = _num("kg*m^2", 0.0, 200.0, "Rear assembly I_xr")
+    rear_yaw_inertia: float = _num("kg*m^2", 0.0, 200.0, "Rear assembly I_zr")
+    rear_product_inertia: float = _num("kg*m^2", -50.0, 50.0, "Rear assembly product I_xz")
+    rear_wheel_radius: float = _num("m", 0.15, 0.6, "Rear wheel radius R_r")
+    rear_wheel_inertia: float = _num("kg*m^2", 0.0, 5.0, "Rear wheel spin inertia I_wr")
+    rear_cornering_stiffness: float = _num("N/rad", 100.0, 1.0e6, "Rear cornering stiffness K_lambda_r")
+    rear_camber_stiffness: float = _num("N/rad", 0.0, 1.0e6, "Rear camber stiffness K_phi_r")
+
+    @property
+    def fork_offset(self) -> float:
+        """Fork offset implied by trail and caster, d = R_f sin(eps) - a cos(eps) (MODEL.md 5.5). [m]"""
+        return self.front_wheel_radius * math.sin(self.caster) - self.trail * math.cos(self.caster)
+
+
+_SECTIONS = {"vehicle": Vehicle, "engine": Engine, "transmission": Transmission,
+             "tyres": Tyres, "cornering": Cornering}
+
+
+@dataclass(frozen=True, kw_only=True)
+class Setup:
+    """A whole motorcycle: the five sections and a name.
+
+    Use :func:`motodyn_core.presets.ducati_848` for the thesis's machine and
+    :func:`dataclasses.replace` for variants.
+    """
+
+    name: str
+    vehicle: Vehicle
+    engine: Engine
+    transmission: Transmission
+    tyres: Tyres
+    cornering: Cornering
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not 0 < len(self.name) <= 80:
+            raise ValidationError(f"name = {self.name!r}: must be text of 1 to 80 characters",
+                                  field="name", value=self.name, allowed="1 to 80 characters")
+        for key, cls in _SECTIONS.items():
+            if not isinstance(getattr(self, key), cls):
+                raise ValidationError(f"{key} must be a {cls.__name__}", field=key)
+        c, v = self.cornering, self.vehicle
+        if c.rear_cg_from_rear >= v.wheelbase:
+            raise ValidationError(
+                f"cornering.rear_cg_from_rear = {c.rear_cg_from_rear:g} m: the centre of gravity must "
+                f"lie between the wheel contacts; allowed (0, {v.wheelbase:g}) m",
+                field="cornering.rear_cg_from_rear", value=c.rear_cg_from_rear, unit="m",
+                allowed=f"(0, {v.wheelbase:g}) m")
+        t = self.section_radius
+        for name, h in (("vehicle.cg_height", v.cg_height), ("cornering.rear_cg_height", c.rear_cg_height)):
+            if h <= t:
+                raise ValidationError(
+                    f"{name} = {h:g} m is not above the rear tyre's cross-section radius "
+                    f"{t:g} m ({self.tyres.rear}); allowed above {t:g} m",
+                    field=name, value=h, unit="m", allowed=f"above {t:g} m")
+
+    @property
+    def section_radius(self) -> float:
+        """Cross-section radius t of the rear tyre, half its width (MODEL.md 1). [m]"""
+        return parse_tyre_code(self.tyres.rear).section_radius
+
+    def to_dict(self) -> dict:
+        """JSON-ready nested dict; :meth:`from_dict` inverts it exactly."""
+        out: dict[str, Any] = {"name": self.name}
+        out.update({k: getattr(self, k).to_dict() for k in _SECTIONS})
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Any) -> "Setup":
+        """Build and validate a setup; unknown or missing keys raise :class:`ValidationError`."""
+        _exact_keys("", data, ["name", *_SECTIONS])
+        sections = {k: c.from_dict(data[k]) for k, c in _SECTIONS.items()}
+        return cls(name=data["name"], **sections)
+
+
+#: Largest setup document accepted (a real one is about 2 kB).
+MAX_JSON_BYTES = 64 * 1024
+
+
+def _reject_constant(token: str) -> Any:
+    raise ValidationError(f"setup file contains {token}, which is not a number a setup can hold",
+                          field="setup", value=token)
+
+
+def setup_from_json(text: str | bytes) -> Setup:
+    """Parse and validate a setup document.
+
+    Rejects, with a :class:`ValidationError` that says why: documents over
+    :data:`MAX_JSON_BYTES`, bytes that are not UTF-8, malformed JSON, ``NaN`` or
+    ``Infinity`` literals, deep nesting, wrong types, unknown or missing keys,
+    and every value out of range. Nothing in the document is evaluated.
+    """
+    if isinstance(text, (bytes, bytearray)):
+        if len(text) > MAX_JSON_BYTES:
+            raise ValidationError(f"setup file is {len(text)} bytes; allowed at most {MAX_JSON_BYTES}",
+                                  field="setup")
+        try:
+            text = bytes(text).decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise ValidationError(f"setup file is not UTF-8 text ({exc.reason} at byte {exc.start})",
+                                  field="setup") from None
+    if not isinstance(text, str):
+        raise ValidationError("setup document must be text", field="setup")
+    if len(text.encode("utf-8", "surrogatepass")) > MAX_JSON_BYTES:
+        raise ValidationError(f"setup file is larger than {MAX_JSON_BYTES} bytes", field="setup")
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except RecursionError:
+        raise ValidationError("setup file is nested too deeply", field="setup") from None
+    except json.JSONDecodeError as exc:
+        raise ValidationError(f"setup file is not valid JSON: {exc.msg} at line {exc.lineno} "
+                              f"column {exc.colno}", field="setup") from None
+    try:
+        return Setup.from_dict(data)
+    except RecursionError:  # pragma: no cover - from_dict recurses only to fixed depth
+        raise ValidationError("setup file is nested too deeply", field="setup") from None
+    except TypeError as exc:
+        raise ValidationError(f"setup file has a value of the wrong type: {exc}", field="setup") from None
+
+
+def setup_to_json(setup: Setup, *, indent: int | None = 2) -> str:
+    """Serialise a setup; floats are written with full precision, so the trip is exact."""
+    return json.dumps(setup.to_dict(), indent=indent, allow_nan=False)
