@@ -46,24 +46,24 @@ def _load_setup(path: str | None) -> Setup:
 
 def _float_list(text: str, name: str) -> np.ndarray:
     """``a,b,c`` or ``start:stop:step`` (stop included when on the grid)."""
+    bad = ValidationError(f"--{name} {text!r}: expected numbers like 1,2,3 or 1:10:0.5")
     try:
-        if ":" in text:
-            parts = [float(x) for x in text.split(":")]
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, step = parts
-            if not all(math.isfinite(x) for x in parts) or step <= 0 or stop < start:
-                raise ValidationError(f"--{name} {text}: need start:stop:step with step > 0 and stop >= start")
-            n = int(math.floor((stop - start) / step + 1e-9)) + 1
-            if n > 100_000:
-                raise ValidationError(f"--{name} {text}: {n} values; allowed at most 100000")
-            return start + step * np.arange(n)
-        vals = [float(x) for x in text.split(",") if x.strip()]
-        if not vals:
-            raise ValueError
-        return np.array(vals)
+        parts = [float(x) for x in text.split(":" if ":" in text else ",") if x.strip()]
     except ValueError:
-        raise ValidationError(f"--{name} {text!r}: expected numbers like 1,2,3 or 1:10:0.5") from None
+        raise bad from None
+    if ":" not in text:
+        if not parts:
+            raise bad
+        return np.array(parts)
+    if len(parts) != 3:
+        raise bad
+    start, stop, step = parts
+    if not all(math.isfinite(x) for x in parts) or step <= 0 or stop < start:
+        raise ValidationError(f"--{name} {text}: need start:stop:step with step > 0 and stop >= start")
+    n = int(math.floor((stop - start) / step + 1e-9)) + 1
+    if n > 100_000:
+        raise ValidationError(f"--{name} {text}: {n} values; allowed at most 100000")
+    return start + step * np.arange(n)
 
 
 def _cmd_tyre(args) -> str:

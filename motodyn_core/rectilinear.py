@@ -49,7 +49,7 @@ _V0_PUBLISHED = 0.01
 #: |a| below this is reported as drag equilibrium. [m/s^2]
 _EQUILIBRIUM_ACCEL = 0.05
 #: Points of the speed grid per drive phase: uniform part and geometric tail.
-_N_UNIFORM, _N_TAIL = 320, 160
+_N_UNIFORM, _N_TAIL = 640, 320
 #: The geometric tail reaches this fraction of the phase's speed range from its end.
 _TAIL_END = 1e-10
 _N_SHIFT = 12

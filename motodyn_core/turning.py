@@ -428,10 +428,11 @@ def turn_reference(setup: Setup, roll: float, steer: float) -> TurningResult:
         r1, r2, _, _ = _residual(setup, phi, kin, beta, np.array([x[0]]), np.array([x[1]]))
         return [r1[0], r2[0]]
 
-    sol = root(fun, [0.0, 0.0], method="hybr", options={"xtol": 1e-14})
+    sol = root(fun, [0.0, 0.0], method="hybr", options={"xtol": 1e-13})
     lf, lr = np.array([sol.x[0]]), np.array([sol.x[1]])
-    _, _, good, st = _residual(setup, phi, kin, beta, lf, lr)
-    ok = np.array(bool(sol.success and good[0]))
+    r1, r2, good, st = _residual(setup, phi, kin, beta, lf, lr)
+    # hybr may report a stall at an xtol it cannot reach although the residual vanished.
+    ok = np.array(bool(good[0] and max(abs(r1[0]), abs(r2[0])) < 1e-11))
     status = np.array(0 if ok else _SOLVER, dtype=np.int8)
     vals = {k: x[0] for k, x in _outputs(setup, phi, delta, kin, beta, lf, lr, st).items()}
     return _finish("corrected", np.asarray(float(roll)), np.asarray(float(steer)), ok, status, vals,
