@@ -1,0 +1,27 @@
+"""motodyn dashboard: entry point, routing and the widgets shared by every page."""
+
+import streamlit as st
+
+from motodyn_ui import state
+
+st.set_page_config(page_title="motodyn", page_icon=":material/two_wheeler:", layout="wide")
+state.init()
+
+pages = [
+    st.Page("pages/home.py", title="Home", icon=":material/home:", default=True),
+    st.Page("pages/tyre.py", title="Tyre calculator", icon=":material/tire_repair:"),
+    st.Page("pages/acceleration.py", title="Acceleration", icon=":material/speed:"),
+    st.Page("pages/gearing.py", title="Gearing", icon=":material/settings:"),
+    st.Page("pages/cornering.py", title="Cornering", icon=":material/turn_right:"),
+    st.Page("pages/setups.py", title="Setups A and B", icon=":material/tune:"),
+    st.Page("pages/errata.py", title="Thesis errata", icon=":material/fact_check:"),
+]
+page = st.navigation(pages)
+
+with st.sidebar:
+    st.radio("Sliders edit setup", state.WHICH, key=state.kept("edit_target", "A"), horizontal=True)
+    st.checkbox("Overlay setup B on A", key=state.kept("compare", False))
+    st.caption(f"**A**: {state.get('A').name}  \n**B**: {state.get('B').name}")
+
+page.run()
+state.sync_query_params()

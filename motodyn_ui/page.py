@@ -1,0 +1,64 @@
+"""Pieces every page uses: the header, metric tables, CSV downloads."""
+
+from __future__ import annotations
+
+import re
+
+import pandas as pd
+import streamlit as st
+
+from motodyn_core.tables import to_csv
+
+from . import state
+
+
+def header(title: str, caption: str = "") -> None:
+    """Page title, session state, and any queued error."""
+    state.init()
+    st.title(title)
+    if caption:
+        st.caption(caption)
+    state.show_flash()
+
+
+def slug(text: str) -> str:
+    """File-name-safe form of a setup name."""
+    return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "setup"
+
+
+def csv_download(label: str, columns: dict, *, what: str, variant: str, setup_name: str, key: str) -> None:
+    """A download button for columns as CSV, named after what, variant and setup."""
+    st.download_button(label, data=to_csv(columns), file_name=f"motodyn_{what}_{variant}_{slug(setup_name)}.csv",
+                       mime="text/csv", key=key)
+
+
+def compare_table(records: dict, labels: dict | None = None) -> pd.DataFrame:
+    """Rows of figures for A (and B, and B - A); None shows as "not reached"."""
+    keys = list(next(iter(records.values())))
+    data = {}
+    for name, rec in records.items():
+        data[name] = [rec[k] for k in keys]
+    if len(records) == 2:
+        a, b = records.values()
+        data["B - A"] = [(b[k] - a[k]) if isinstance(a[k], (int, float)) and isinstance(b[k], (int, float))
+                         and not isinstance(a[k], bool) else None for k in keys]
+    df = pd.DataFrame(data, index=[(labels or {}).get(k, k) for k in keys])
+    return df.apply(lambda col: col.map(_fmt))
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return "not reached"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, float):
+        return f"{x:.2f}"
+    return str(x)
+
+
+def setups_in_view() -> dict:
+    """{"A": setup} or {"A": setup, "B": setup} when comparing."""
+    out = {"A": state.get("A")}
+    if state.compare():
+        out["B"] = state.get("B")
+    return out

@@ -1,0 +1,174 @@
+"""Per-browser-session state: setups A and B, the edit target, widgets bound to setup fields.
+
+Setups live in ``st.session_state`` as validated, frozen :class:`Setup` objects,
+one per browser session; a widget never holds the truth, it proposes a change
+that is validated before it replaces the setup. A rejected change leaves the
+setup as it was and shows its reason (:func:`show_flash`).
+"""
+
+from __future__ import annotations
+
+import base64
+import binascii
+import dataclasses
+import zlib
+from typing import Any, Callable
+
+import streamlit as st
+
+from motodyn_core import Setup, ValidationError, ducati_848, setup_from_json, setup_to_json
+
+WHICH = ("A", "B")
+_FLASH = "_flash"
+_KEPT = "_kept"
+
+
+def _key(which: str) -> str:
+    return f"setup_{which}"
+
+
+def init() -> None:
+    """Create the session's setups once: from the URL if it carries valid ones, else the preset."""
+    if _key("A") in st.session_state:
+        return
+    for which in WHICH:
+        st.session_state[_key(which)] = ducati_848()
+        st.session_state[f"rev_{which}"] = 0
+    st.session_state["_sync"] = {}
+    st.session_state[_KEPT] = {}
+    for which in WHICH:
+        code = st.query_params.get(which.lower())
+        if not code:
+            continue
+        try:
+            st.session_state[_key(which)] = decode_setup(code)
+        except ValidationError as exc:
+            flash(f"The link's setup {which} was not loaded: {exc}")
+
+
+def get(which: str) -> Setup:
+    """The current setup A or B."""
+    init()
+    return st.session_state[_key(which)]
+
+
+def put(which: str, setup: Setup, *, from_widget: bool = False) -> None:
+    """Replace setup A or B; widgets bound to it resync unless the change came from one."""
+    st.session_state[_key(which)] = setup
+    if not from_widget:
+        st.session_state[f"rev_{which}"] += 1
+
+
+def edit_target() -> str:
+    """Which setup the page's sliders edit ("A" or "B")."""
+    return st.session_state.get("edit_target", "A")
+
+
+def compare() -> bool:
+    """Whether charts overlay setup B on setup A."""
+    return bool(st.session_state.get("compare", False))
+
+
+def flash(message: str) -> None:
+    """Queue an error message for the top of the page."""
+    st.session_state.setdefault(_FLASH, []).append(message)
+
+
+def show_flash() -> None:
+    """Show and clear queued messages."""
+    for msg in st.session_state.pop(_FLASH, []):
+        st.error(msg)
+
+
+# ---------------------------------------------------------------- setup fields
+
+def field_value(setup: Setup, path: str) -> Any:
+    """Value at ``"section.field"``."""
+    sec, name = path.split(".")
+    return getattr(getattr(setup, sec), name)
+
+
+def with_field(setup: Setup, path: str, value: Any) -> Setup:
+    """A copy of ``setup`` with one field changed; raises ValidationError if it is invalid."""
+    sec, name = path.split(".")
+    section = dataclasses.replace(getattr(setup, sec), **{name: value})
+    return dataclasses.replace(setup, **{sec: section})
+
+
+def _apply(which: str, path: str, wkey: str, to_si: Callable[[Any], Any]) -> None:
+    try:
+        new = with_field(get(which), path, to_si(st.session_state[wkey]))
+    except ValidationError as exc:
+        flash(f"Setup {which} unchanged: {exc}")
+        st.session_state["_sync"].pop(wkey, None)   # the widget snaps back to the setup
+        return
+    put(which, new, from_widget=True)
+
+
+def sync_widget(wkey: str, which: str, value: Any) -> None:
+    """Set a widget's value from setup ``which`` when the setup changed outside the widget."""
+    sync = st.session_state.setdefault("_sync", {})
+    rev = st.session_state[f"rev_{which}"]
+    if wkey not in st.session_state or sync.get(wkey) != rev:
+        st.session_state[wkey] = value
+        sync[wkey] = rev
+
+
+def bound(widget: Callable, label: str, path: str, *, key: str, to_ui: Callable = float,
+          to_si: Callable = float, which: str | None = None, **kwargs) -> Any:
+    """A widget bound to one field of the edited setup.
+
+    ``to_ui`` converts the SI value to the widget's unit, ``to_si`` back. The
+    widget's key is ``f"{key}.{which}"``; a value outside the widget's range is
+    shown clamped and the setup keeps its own until the widget is moved.
+    """
+    which = which or edit_target()
+    wkey = f"{key}.{which}"
+    value = to_ui(field_value(get(which), path))
+    lo, hi = kwargs.get("min_value"), kwargs.get("max_value")
+    if lo is not None and hi is not None and isinstance(value, (int, float)):
+        value = type(lo)(min(max(value, lo), hi))
+    sync_widget(wkey, which, value)
+    return widget(label, key=wkey, on_change=_apply, args=(which, path, wkey, to_si), **kwargs)
+
+
+def kept(key: str, default: Any) -> str:
+    """A widget key whose value survives page switches (Streamlit drops unrendered widgets)."""
+    store = st.session_state.setdefault(_KEPT, {})
+    if key not in st.session_state:
+        st.session_state[key] = store.get(key, default)
+    store[key] = st.session_state[key]
+    return key
+
+
+# ---------------------------------------------------------------- links
+
+def encode_setup(setup: Setup) -> str:
+    """Compact URL-safe text of a setup (zlib + base64 of its JSON)."""
+    raw = setup_to_json(setup, indent=None).encode()
+    return base64.urlsafe_b64encode(zlib.compress(raw, 9)).decode().rstrip("=")
+
+
+def decode_setup(code: str) -> Setup:
+    """Inverse of :func:`encode_setup`; raises ValidationError for anything else."""
+    if not isinstance(code, str) or len(code) > 20_000:
+        raise ValidationError("the setup in the link is too long")
+    try:
+        raw = base64.urlsafe_b64decode(code + "=" * (-len(code) % 4))
+        d = zlib.decompressobj()
+        text = d.decompress(raw, 64 * 1024)
+        if d.unconsumed_tail:
+            raise ValidationError("the setup in the link is too large")
+    except (binascii.Error, ValueError, zlib.error) as exc:
+        if isinstance(exc, ValidationError):
+            raise
+        raise ValidationError("the setup in the link is damaged") from None
+    return setup_from_json(text)
+
+
+def sync_query_params() -> None:
+    """Write both setups into the URL so that a link reproduces the view."""
+    for which in WHICH:
+        code = encode_setup(get(which))
+        if st.query_params.get(which.lower()) != code:
+            st.query_params[which.lower()] = code

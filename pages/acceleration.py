@@ -1,0 +1,91 @@
+"""Acceleration: the rectilinear model (thesis 1.2-1.8), Figures 20 and 21, launch metrics."""
+
+import dataclasses
+
+import streamlit as st
+
+from motodyn_core import ValidationError
+from motodyn_core.rectilinear import AccelerationOptions
+from motodyn_core.setup import RPM
+from motodyn_core.tables import acceleration_columns, metrics_record
+from motodyn_ui import cached, figures, page, state
+
+page.header("Acceleration", "Full throttle from rest on a flat road. *Corrected* adds clutch launch, traction "
+                            "and wheelie limits, rev limiter, shifts and driveline losses; *as published* is the "
+                            "thesis's Simulink model in one gear.")
+which = state.edit_target()
+k = state.kept
+
+c1, c2, c3, c4 = st.columns(4)
+variant = c1.radio("Model", ["corrected", "published"], key=k("acc_variant", "corrected"),
+                   format_func={"corrected": "corrected", "published": "as published"}.get)
+gear = c1.slider("Gear (start gear when shifting)", 1, len(state.get(which).transmission.gears),
+                 key=k("acc_gear", 1 if variant == "corrected" else 4))
+with c2:
+    state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="acc_front",
+                to_ui=int, to_si=int, min_value=12, max_value=18)
+    state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="acc_rear",
+                to_ui=int, to_si=int, min_value=34, max_value=50)
+    state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="acc_primary",
+                min_value=1.5, max_value=2.2, step=0.01)
+with c3:
+    state.bound(st.slider, f"Mass with rider, kg ({which})", "vehicle.mass", key="acc_mass",
+                min_value=150.0, max_value=400.0, step=1.0)
+    state.bound(st.slider, f"Drag area C_D*A, m² ({which})", "vehicle.drag_area", key="acc_cda",
+                min_value=0.15, max_value=0.8, step=0.01)
+with c4:
+    state.bound(st.slider, f"CG height, m ({which})", "vehicle.cg_height", key="acc_cgh",
+                min_value=0.3, max_value=0.8, step=0.005)
+    state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
+                min_value=0.4, max_value=1.0, step=0.005)
+
+with st.expander("Launch and shift options (corrected model)", expanded=False):
+    o1, o2, o3 = st.columns(3)
+    clutch = o1.checkbox("Clutch-slip launch", key=k("acc_clutch", True))
+    launch = o1.slider("Launch rpm", 3000, 10500, step=100, key=k("acc_launch", 8000), disabled=not clutch)
+    shifting = o2.checkbox("Shift up through the gears", key=k("acc_shift", True))
+    best = o2.checkbox("Shift at the best-thrust point", key=k("acc_best", True), disabled=not shifting)
+    shift_rpm = o2.slider("Shift rpm", 6000, 11000, step=100, key=k("acc_shift_rpm", 10500),
+                          disabled=not shifting or best)
+    shift_time = o2.slider("Shift time, s", 0.0, 0.5, step=0.01, key=k("acc_shift_time", 0.1))
+    traction = o3.checkbox("Traction limit", key=k("acc_traction", True))
+    mu = o3.slider("Friction coefficient μ", 0.3, 1.6, step=0.05, key=k("acc_mu", 1.2), disabled=not traction)
+    wheelie = o3.checkbox("Rider keeps the front wheel down", key=k("acc_wheelie", True))
+    rev = o1.checkbox("Rev limiter", key=k("acc_rev", True))
+    losses = o1.checkbox("Driveline losses", key=k("acc_losses", True))
+    consistent = o3.checkbox("Loads consistent with f_w", key=k("acc_consistent", True))
+
+try:
+    options = AccelerationOptions(clutch_launch=clutch, launch_speed=launch * RPM, shifting=shifting,
+                                  shift_speed=None if best else shift_rpm * RPM, shift_time=shift_time,
+                                  traction_limit=traction, friction_coefficient=mu, wheelie_limit=wheelie,
+                                  rev_limiter=rev, driveline_losses=losses, consistent_loads=consistent,
+                                  start_gear=gear)
+    results = {lab: cached.acceleration(s, variant, gear, options) for lab, s in page.setups_in_view().items()}
+except ValidationError as exc:
+    st.error(f"Cannot run this setup: {exc}")
+    st.stop()
+
+runs = {lab: r for lab, (r, _) in results.items()}
+labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear", "top_speed_rpm": "rpm at top speed",
+          "top_speed_limit": "top speed limited by", "max_speed_kmh": "max speed in run (km/h)",
+          "time_0_100_s": "0-100 km/h (s)", "time_0_200_s": "0-200 km/h (s)", "eighth_mile_s": "1/8 mile (s)",
+          "eighth_mile_trap_kmh": "1/8 mile trap (km/h)", "quarter_mile_s": "1/4 mile (s)",
+          "quarter_mile_trap_kmh": "1/4 mile trap (km/h)", "wheelie_time_s": "front wheel up (s)"}
+left, right = st.columns([1, 3])
+with left:
+    st.subheader("Metrics")
+    st.dataframe(page.compare_table({lab: metrics_record(m) for lab, (_, m) in results.items()}, labels),
+                 key="acc_metrics")
+    for lab, run in runs.items():
+        page.csv_download(f"Download run {lab} (CSV)", acceleration_columns(run), what="acceleration",
+                          variant=run.variant, setup_name=run.setup_name, key=f"acc_csv_{lab}")
+with right:
+    st.plotly_chart(figures.acceleration_figure(runs), key="acc_fig20")
+
+st.subheader("Two gears (Figure 21)")
+gear2 = st.slider("Compare with gear", 1, len(state.get("A").transmission.gears), key=k("acc_gear2", 2))
+single = dataclasses.replace(options, shifting=False)
+pair = {f"gear {g}": cached.acceleration(state.get("A"), variant, g, dataclasses.replace(single, start_gear=g))[0]
+        for g in dict.fromkeys([gear, gear2])}
+st.plotly_chart(figures.two_gears_figure(pair), key="acc_fig21")

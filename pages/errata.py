@@ -1,0 +1,69 @@
+"""Thesis errata: as published next to corrected, with why (MODEL.md)."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import plotly.graph_objects as go
+import streamlit as st
+
+from motodyn_core.rectilinear import wheelie_threshold
+from motodyn_ui import cached, page, state
+
+page.header("Thesis errata", "For the active setup A: what steadyturning.m and rectilinear_motion.mdl print, "
+                             "what the consistent model gives, and why.")
+s = state.get("A")
+roll = st.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key=state.kept("err_roll", 30.0))
+steers = tuple(np.radians(np.linspace(0.5, 12.5, 97)))
+pub = cached.turning(s, "published", (math.radians(roll),), steers)
+cor = cached.turning(s, "corrected", (math.radians(roll),), steers)
+i = int(np.argmin(np.abs(np.degrees(steers) - 5.0)))
+
+
+def at(res, attr, scale=1.0):
+    v = float(np.asarray(getattr(res, attr))[0, i]) * scale
+    return f"{v:.2f}" if math.isfinite(v) else "no steady turn"
+
+
+deg = 180 / math.pi
+rows = [
+    ("1. Tyre law", "Table 9's stiffnesses are force per radian (Sharp 1971), but the listing's sideslip "
+     "(1-K_phi) phi / K_lambda treats them as load-normalised: both sideslips come out near -2.5 deg "
+     "whatever the steer.", "front sideslip (deg)", at(pub, "front_sideslip", deg), at(cor, "front_sideslip", deg)),
+    ("2. Sign of F_sf", "The printed front lateral force points out of the turn and violates the yaw "
+     "equation; this alone turns a few N m of handlebar torque into 100 N m.", "front lateral force (N)",
+     at(pub, "front_lateral"), at(cor, "front_lateral")),
+    ("3. Product of inertia", "I_xz = M X_G Z_G + I_xr cos(phi) uses the roll inertia 31.2 where the product "
+     "1.74 belongs.", "front load (N)", at(pub, "front_load"), at(cor, "front_load")),
+    ("4. Radius", "lambda_f is added into A and subtracted again in R_cr: counted twice; the exact kinematic "
+     "steering angle replaces its small-angle form.", "turn radius (m)", at(pub, "radius"), at(cor, "radius")),
+    ("5. Trail", "d = 0 contradicts the 0.116 m trail of Table 9: they imply a 0.0351 m fork offset.",
+     "normal trail (m)", at(pub, "normal_trail"), at(cor, "normal_trail")),
+    ("6. Speed and roll", "V = sqrt(g tan(phi) R) ignores the wheels' gyroscopic moments and uses the rear "
+     "contact's radius instead of the centre of gravity's.", "speed (km/h)", at(pub, "speed", 3.6),
+     at(cor, "speed", 3.6)),
+    ("7. Handlebar torque", "M = -(F_sf cos B - N_f sin B) a_n is only the tyre forces' moment; the rider's "
+     "torque also balances the front wheel's gyroscopic moment and the front assembly's weight and "
+     "centrifugal force. Its unit is N m.", "handlebar torque (N m)", at(pub, "torque"), at(cor, "torque")),
+]
+st.dataframe(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
+             .set_index("erratum"), key="err_table")
+
+fig = go.Figure()
+for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None)):
+    fig.add_trace(go.Scatter(x=np.degrees(steers), y=np.asarray(res.torque)[0], name=name, mode="lines",
+                             line=dict(dash=dash)))
+fig.update_layout(template="plotly_white", height=380, title=f"Handlebar torque at {roll:.0f} deg of roll",
+                  xaxis_title="steering angle (deg)", yaxis_title="torque (N m)")
+st.plotly_chart(fig, key="err_fig")
+
+st.subheader("Rectilinear model")
+st.markdown(
+    f"- Table 2 prints the gear factor as (39/15)_Gear: a typo for the selected gear's ratio.\n"
+    f"- Table 1 stops at 11000 rpm; the thesis's curves only come out if its last piece continues above it "
+    f"(second gear settles near 14300 rpm). The corrected model has a rev limiter.\n"
+    f"- Table 3 splits the rolling resistance as 0.01 N_r + 0.01 N_f while the motion equation uses 0.02 m g; "
+    f"the published wheelie threshold is {wheelie_threshold(s, consistent_loads=False):.0f} N, the consistent "
+    f"one {wheelie_threshold(s):.0f} N.\n"
+    f"- F = P/V is singular at the start: fixed-step integration at 0.01 s shifts the results by seconds and "
+    f"hides the wheelie. motodyn integrates adaptively and tests that tighter tolerances change nothing.")

@@ -1,0 +1,73 @@
+"""Gearing: speed and thrust per gear, sprocket changes, a front x rear sprocket grid."""
+
+import numpy as np
+import pandas as pd
+import streamlit as st
+
+from motodyn_core import ValidationError
+from motodyn_core.gearing import sprocket_change
+from motodyn_core.rectilinear import AccelerationOptions
+from motodyn_core.setup import RPM
+from motodyn_core.tables import gearing_columns
+from motodyn_ui import cached, figures, page, state
+
+page.header("Gearing", "Speeds, top speed and rpm drop per gear; thrust per gear with resistance, traction and "
+                       "wheelie limits (their crossings are the best shift points); what a sprocket change does.")
+which = state.edit_target()
+c1, c2, c3 = st.columns(3)
+with c1:
+    state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="gear_front",
+                to_ui=int, to_si=int, min_value=12, max_value=18)
+with c2:
+    state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="gear_rear",
+                to_ui=int, to_si=int, min_value=34, max_value=50)
+with c3:
+    state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="gear_primary",
+                min_value=1.5, max_value=2.2, step=0.01)
+
+options = AccelerationOptions()
+setups = page.setups_in_view()
+data = {lab: cached.gearing(s, options) for lab, s in setups.items()}
+tables = {lab: t for lab, (t, _) in data.items()}
+curves = {lab: c for lab, (_, c) in data.items()}
+
+left, right = st.columns(2)
+left.plotly_chart(figures.speed_per_gear_figure(tables, state.get("A").engine.rev_limit / RPM), key="gear_speed_fig")
+right.plotly_chart(figures.thrust_figure(curves), key="gear_thrust_fig")
+
+st.subheader("Per gear")
+for lab, t in tables.items():
+    cols = gearing_columns(t)
+    st.caption(f"Setup {lab}: {setups[lab].name}")
+    st.dataframe(pd.DataFrame(cols).set_index("gear").round(2), key=f"gear_table_{lab}")
+    page.csv_download(f"Download gear table {lab} (CSV)", cols, what="gearing", variant="corrected",
+                      setup_name=setups[lab].name, key=f"gear_csv_{lab}")
+
+st.subheader(f"Sprocket changes from {state.get('A').transmission.front_sprocket}/"
+             f"{state.get('A').transmission.rear_sprocket} (setup A)")
+fd, rd = np.arange(-2, 3), np.arange(-4, 5)
+ch = sprocket_change(state.get("A"), fd[:, None], rd[None, :])
+st.dataframe(pd.DataFrame(ch.ratio_change * 100, index=[f"front {d:+d}" for d in fd],
+                          columns=[f"rear {d:+d}" for d in rd]).style.format("{:+.1f} %"),
+             key="gear_change_table")
+st.caption("Change of the overall ratio; speed at a given rpm (and rev-limited top speed per gear) changes by "
+           "1/(1 + x) - 1.")
+
+st.subheader("Sprocket grid")
+g1, g2, g3 = st.columns(3)
+fr = g1.slider("Front sprockets", 12, 18, key=state.kept("grid_front", (13, 17)))
+rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
+metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
+                  format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
+try:
+    grid = cached.grid(state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options)
+except ValidationError as exc:
+    st.error(f"Cannot score this grid: {exc}")
+    st.stop()
+st.plotly_chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
+flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
+        "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),
+        "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() * 3.6,
+        "top_speed_gear": grid["top_speed_gear"].ravel(), "rev_limited": grid["rev_limited"].ravel()}
+page.csv_download("Download sprocket grid (CSV)", flat, what="sprocket-grid", variant="corrected",
+                  setup_name=state.get("A").name, key="gear_grid_csv")

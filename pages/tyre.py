@@ -1,0 +1,46 @@
+"""Tyre calculator (thesis 1.1, tire.m)."""
+
+import dataclasses
+
+import pandas as pd
+import streamlit as st
+
+from motodyn_core import ValidationError, parse_tyre_code
+from motodyn_ui import figures, page, state
+
+page.header("Tyre calculator", "tire.m: a size code such as 180/55-17 or 180/55 ZR17 gives the tyre's dimensions.")
+
+code = st.text_input("Tyre size code", key=state.kept("tyre_code", state.get(state.edit_target()).tyres.rear))
+try:
+    tyre = parse_tyre_code(code)
+except ValidationError as exc:
+    st.error(f"{exc}")
+    st.stop()
+
+mm = tyre.as_mm()
+left, right = st.columns([2, 3])
+with left:
+    table = pd.DataFrame({"value": [mm["width_mm"], mm["height_mm"], mm["rim_mm"], mm["diameter_mm"],
+                                    mm["radius_mm"], mm["section_radius_mm"]]},
+                         index=["section width W (mm)", "sidewall height (mm)", "rim diameter (mm)",
+                                "overall diameter (mm)", "radius (mm)", "cross-section radius t (mm)"])
+    st.dataframe(table.style.format("{:.1f}"), key="tyre_table")
+    st.metric("Rolling radius for the acceleration model", f"{tyre.radius:.4f} m")
+    page.csv_download("Download dimensions (CSV)", {k: [v] for k, v in {"code": code, **mm}.items()},
+                      what="tyre", variant="tire-m", setup_name=code, key="tyre_csv")
+    st.caption("Apply as the rear tyre: the radius becomes the rolling radius of the acceleration model and "
+               "t the cross-section radius of the cornering model's roll angle.")
+    for which in state.WHICH:
+        if st.button(f"Apply to setup {which}", key=f"tyre_apply_{which}"):
+            s = state.get(which)
+            try:
+                new = dataclasses.replace(
+                    s, tyres=dataclasses.replace(s.tyres, rear=code),
+                    vehicle=dataclasses.replace(s.vehicle, rear_rolling_radius=tyre.radius))
+            except ValidationError as exc:
+                st.error(f"Setup {which} unchanged: {exc}")
+            else:
+                state.put(which, new)
+                st.success(f"Setup {which}: rear tyre {code}, rolling radius {tyre.radius:.4f} m.")
+with right:
+    st.plotly_chart(figures.tyre_section_figure(tyre, code), key="tyre_fig")
