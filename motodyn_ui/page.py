@@ -62,3 +62,23 @@ def setups_in_view() -> dict:
     if state.compare():
         out["B"] = state.get("B")
     return out
+
+
+def compute_or_last(key: str, compute, what: str):
+    """``compute()``, remembered under ``key``; on a ValidationError show why and return the last good result.
+
+    The page then keeps showing what it showed before the bad input, never a traceback.
+    """
+    from motodyn_core import ValidationError
+
+    store = st.session_state.setdefault("_last_good", {})
+    try:
+        result = compute()
+    except ValidationError as exc:
+        if key in store:
+            st.error(f"{what}: {exc}. Showing the last valid result.")
+            return store[key]
+        st.error(f"{what}: {exc}")
+        st.stop()
+    store[key] = result
+    return result

@@ -4,7 +4,6 @@ import dataclasses
 
 import streamlit as st
 
-from motodyn_core import ValidationError
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import acceleration_columns, metrics_record
@@ -55,17 +54,17 @@ with st.expander("Launch and shift options (corrected model)", expanded=False):
     losses = o1.checkbox("Driveline losses", key=k("acc_losses", True))
     consistent = o3.checkbox("Loads consistent with f_w", key=k("acc_consistent", True))
 
-try:
+def run_all():
     options = AccelerationOptions(clutch_launch=clutch, launch_speed=launch * RPM, shifting=shifting,
                                   shift_speed=None if best else shift_rpm * RPM, shift_time=shift_time,
                                   traction_limit=traction, friction_coefficient=mu, wheelie_limit=wheelie,
                                   rev_limiter=rev, driveline_losses=losses, consistent_loads=consistent,
                                   start_gear=gear)
-    results = {lab: cached.acceleration(s, variant, gear, options) for lab, s in page.setups_in_view().items()}
-except ValidationError as exc:
-    st.error(f"Cannot run this setup: {exc}")
-    st.stop()
+    return options, {lab: cached.acceleration(s, variant, gear, options)
+                     for lab, s in page.setups_in_view().items()}
 
+
+options, results = page.compute_or_last("acceleration", run_all, "Cannot run this setup")
 runs = {lab: r for lab, (r, _) in results.items()}
 labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear", "top_speed_rpm": "rpm at top speed",
           "top_speed_limit": "top speed limited by", "max_speed_kmh": "max speed in run (km/h)",
@@ -86,6 +85,7 @@ with right:
 st.subheader("Two gears (Figure 21)")
 gear2 = st.slider("Compare with gear", 1, len(state.get("A").transmission.gears), key=k("acc_gear2", 2))
 single = dataclasses.replace(options, shifting=False)
-pair = {f"gear {g}": cached.acceleration(state.get("A"), variant, g, dataclasses.replace(single, start_gear=g))[0]
-        for g in dict.fromkeys([gear, gear2])}
+pair = page.compute_or_last("two_gears", lambda: {
+    f"gear {g}": cached.acceleration(state.get("A"), variant, g, dataclasses.replace(single, start_gear=g))[0]
+    for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
 st.plotly_chart(figures.two_gears_figure(pair), key="acc_fig21")

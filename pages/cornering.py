@@ -18,8 +18,8 @@ deg = (lambda si: round(math.degrees(si), 2), math.radians)
 c1, c2, c3 = st.columns(3)
 variant = c1.radio("Model", ["corrected", "published"], key=k("turn_variant", "corrected"),
                    format_func={"corrected": "corrected", "published": "as published"}.get)
-roll = c1.slider("Roll angle (deg)", 5.0, 60.0, step=0.5, key=k("turn_roll", 30.0))
-steer = c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key=k("turn_steer", (1.0, 12.5)))
+roll = c1.slider("Roll angle (deg)", 5.0, 75.0, step=0.5, key=k("turn_roll", 30.0))
+steer = c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key=k("turn_steer", (1.3, 12.5)))
 with c2:
     state.bound(st.slider, f"Caster angle, deg ({which})", "cornering.caster", key="turn_caster",
                 to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)

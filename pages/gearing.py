@@ -4,7 +4,6 @@ import numpy as np
 import pandas as pd
 import streamlit as st
 
-from motodyn_core import ValidationError
 from motodyn_core.gearing import sprocket_change
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
@@ -59,11 +58,9 @@ fr = g1.slider("Front sprockets", 12, 18, key=state.kept("grid_front", (13, 17))
 rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
 metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
                   format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
-try:
-    grid = cached.grid(state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options)
-except ValidationError as exc:
-    st.error(f"Cannot score this grid: {exc}")
-    st.stop()
+grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
+    state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options),
+    "Cannot score this grid")
 st.plotly_chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
 flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
         "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),

@@ -55,7 +55,7 @@ def form(which: str) -> None:
         t[3].text_input("Power curve (rpm:CV, ...)", key=f"{key}.curve")
         if st.form_submit_button(f"Apply to setup {which}"):
             try:
-                state.put(which, from_form(key, s))
+                state.put(which, from_form(key, s), from_widget=True)   # the form already shows it
             except ValidationError as exc:
                 st.error(f"Setup {which} unchanged: {exc}")
             else:

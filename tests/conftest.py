@@ -1,0 +1,79 @@
+"""Shared test helpers: AppTest runs, Plotly JSON decoding, download capture."""
+
+from __future__ import annotations
+
+import base64
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DOWNLOADS: dict[str, bytes] = {}
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _capture_downloads():
+    """Keep the bytes of every file Streamlit stores, so tests can read download buttons."""
+    from streamlit.runtime.memory_media_file_storage import MemoryMediaFileStorage
+
+    original = MemoryMediaFileStorage.load_and_get_id
+
+    def load_and_get_id(self, path_or_data, mimetype, kind, filename=None):
+        file_id = original(self, path_or_data, mimetype, kind, filename)
+        if isinstance(path_or_data, (bytes, bytearray)):
+            DOWNLOADS[file_id] = bytes(path_or_data)
+        return file_id
+
+    MemoryMediaFileStorage.load_and_get_id = load_and_get_id
+    yield
+    MemoryMediaFileStorage.load_and_get_id = original
+
+
+def app(page: str = "app.py"):
+    """An AppTest of a page file (or the entry point), run once."""
+    from streamlit.testing.v1 import AppTest
+
+    at = AppTest.from_file(str(ROOT / page), default_timeout=60)
+    return at.run()
+
+
+def download(at, key: str) -> str:
+    """Text of the download button with ``key``."""
+    btn = [b for b in at.get("download_button") if b.proto.id.endswith(key)]
+    assert btn, f"no download button {key}"
+    file_id = btn[0].proto.url.rsplit("/", 1)[1].split(".")[0]
+    return DOWNLOADS[file_id].decode()
+
+
+def _decode(v):
+    if isinstance(v, dict) and "bdata" in v and "dtype" in v:
+        arr = np.frombuffer(base64.b64decode(v["bdata"]), dtype=v["dtype"])
+        return arr.reshape(v["shape"]) if "shape" in v and isinstance(v["shape"], list) else arr
+    if isinstance(v, dict):
+        return {k: _decode(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_decode(x) for x in v]
+    return v
+
+
+def charts(at) -> list[dict]:
+    """Every Plotly chart of the page as a decoded figure dict."""
+    return [_decode(json.loads(el.proto.spec)) for el in at.get("plotly_chart")]
+
+
+def chart(at, key: str) -> dict:
+    els = [el for el in at.get("plotly_chart") if el.proto.id.endswith(key)]
+    assert els, f"no chart {key}"
+    return _decode(json.loads(els[0].proto.spec))
+
+
+def trace(fig: dict, name_part: str, n: int = 0) -> dict:
+    tr = [t for t in fig["data"] if name_part in str(t.get("name", ""))]
+    assert len(tr) > n, f"no trace named like {name_part!r}: {[t.get('name') for t in fig['data']]}"
+    return tr[n]
+
+
+def no_exception(at) -> None:
+    assert not at.exception, [e.value for e in at.exception]

@@ -1,0 +1,120 @@
+"""AppTest: the acceleration page (issue 5)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from motodyn_core import ducati_848
+from motodyn_core.rectilinear import AccelerationOptions, compute_metrics, simulate_corrected, simulate_published
+from motodyn_core.tables import acceleration_columns, to_csv
+from tests.conftest import app, chart, download, no_exception, trace
+
+PAGE = "pages/acceleration.py"
+
+
+def speed_trace(at):
+    return trace(chart(at, "acc_fig20"), ": Ducati")
+
+
+def test_defaults_render_figure_20_and_21():
+    at = app(PAGE)
+    no_exception(at)
+    fig = chart(at, "acc_fig20")
+    titles = [a["text"] for a in fig["layout"]["annotations"]]
+    for t in ("speed (Km/h)", "acceleration (m/s2)", "aerodynamic (N)", "engine force (N)",
+              "Dynamic load on the front wheel (N)", "Dynamic load on the rear wheel (N)"):
+        assert t in titles
+    ref = simulate_corrected(ducati_848())
+    tr = speed_trace(at)
+    # Decimated for the browser, but the extremes are the core's.
+    assert np.max(tr["y"]) == pytest.approx(ref.speed.max() * 3.6)
+    assert len(tr["x"]) <= 520
+    # The acceleration trace is coloured by what limits it; the wheelie is shaded.
+    names = [t.get("name", "") for t in fig["data"]]
+    assert any("wheelie" in n for n in names) and any("power" in n for n in names)
+    assert any(s.get("type") == "rect" for s in fig["layout"].get("shapes", []))
+    fig21 = chart(at, "acc_fig21")
+    assert {t["name"] for t in fig21["data"]} == {"gear 1", "gear 2"}
+
+
+def test_sprocket_slider_changes_chart_and_matches_core():
+    at = app(PAGE)
+    before = np.max(speed_trace(at)["y"])
+    at.slider(key="acc_front.A").set_value(14).run()
+    no_exception(at)
+    after = np.max(speed_trace(at)["y"])
+    s = ducati_848()
+    s14 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, front_sprocket=14))
+    assert at.session_state["setup_A"].transmission.front_sprocket == 14
+    assert after == pytest.approx(simulate_corrected(s14).speed.max() * 3.6)
+    assert after != pytest.approx(before)
+
+
+@pytest.mark.parametrize("key, value, path", [
+    ("acc_mass.A", 300.0, ("vehicle", "mass")), ("acc_cda.A", 0.5, ("vehicle", "drag_area")),
+    ("acc_rear.A", 42, ("transmission", "rear_sprocket")), ("acc_cgh.A", 0.6, ("vehicle", "cg_height")),
+    ("acc_primary.A", 1.9, ("transmission", "primary_ratio")), ("acc_cgb.A", 0.7, ("vehicle", "cg_from_rear")),
+])
+def test_each_setup_slider_reaches_the_setup_and_the_chart(key, value, path):
+    at = app(PAGE)
+    before = speed_trace(at)["y"].copy()
+    at.slider(key=key).set_value(value).run()
+    no_exception(at)
+    assert getattr(getattr(at.session_state["setup_A"], path[0]), path[1]) == value
+    after = speed_trace(at)["y"]
+    assert len(after) != len(before) or not np.allclose(after, before)
+
+
+def test_published_variant_reproduces_the_thesis_run():
+    at = app(PAGE)
+    at.radio(key="acc_variant").set_value("published").run()
+    at.slider(key="acc_gear").set_value(4).run()
+    no_exception(at)
+    tr = speed_trace(at)
+    assert "published" in tr["name"]
+    assert np.max(tr["y"]) == pytest.approx(simulate_published(ducati_848(), 4).speed.max() * 3.6)
+
+
+def test_csv_download_equals_core_numbers():
+    at = app(PAGE)
+    text = download(at, "acc_csv_A")
+    assert text == to_csv(acceleration_columns(simulate_corrected(ducati_848())))
+    assert text.splitlines()[0].startswith("time_s,speed_kmh,acceleration_ms2,drag_N,engine_force_N")
+
+
+def test_overlay_b_and_metrics_difference():
+    at = app(PAGE)
+    at.session_state["compare"] = True
+    at.slider(key="acc_front.A").set_value(14).run()
+    no_exception(at)
+    names = [t.get("name", "") for t in chart(at, "acc_fig20")["data"]]
+    assert any(n.startswith("B:") for n in names)
+    table = at.dataframe[0].value
+    assert list(table.columns) == ["A", "B", "B - A"]
+    m14 = compute_metrics(simulate_corrected(at.session_state["setup_A"]))
+    assert float(table.loc["0-100 km/h (s)", "A"]) == pytest.approx(m14.time_0_100, abs=0.005)
+    assert download(at, "acc_csv_B") != download(at, "acc_csv_A")
+
+
+def test_options_switch_the_model():
+    at = app(PAGE)
+    at.checkbox(key="acc_wheelie").uncheck().run()
+    at.checkbox(key="acc_traction").uncheck().run()
+    no_exception(at)
+    fig = chart(at, "acc_fig20")
+    front = [t for t in fig["data"] if t.get("xaxis") == "x5" and "Ducati" in t.get("name", "")][0]
+    assert np.min(front["y"]) < 0      # wheelie reported, not prevented
+    assert not any("traction" in t.get("name", "") for t in fig["data"])
+
+
+def test_invalid_combination_shows_error_and_keeps_last_result():
+    at = app(PAGE)
+    good = np.max(speed_trace(at)["y"])
+    s = at.session_state["setup_A"]
+    low = dataclasses.replace(s, engine=dataclasses.replace(s.engine, rev_limit=7000 * 2 * np.pi / 60))
+    at.session_state["setup_A"] = low
+    at.run()
+    no_exception(at)
+    assert any("not below the rev limit" in e.value and "last valid result" in e.value for e in at.error)
+    assert np.max(speed_trace(at)["y"]) == pytest.approx(good)

@@ -1,0 +1,67 @@
+"""AppTest: cornering page (issue 5)."""
+
+import numpy as np
+import pytest
+
+from motodyn_core import ducati_848
+from motodyn_core.tables import to_csv, turning_columns
+from motodyn_core.turning import turn_corrected, turn_published
+from tests.conftest import app, chart, download, no_exception, trace
+
+
+def steers():
+    return np.radians(np.linspace(1.3, 12.5, 120))
+
+
+def test_defaults_match_core():
+    at = app("pages/cornering.py")
+    no_exception(at)
+    ref = turn_corrected(ducati_848(), np.radians(30.0), steers())
+    tq = trace(chart(at, "turn_fig33"), "A: torque")
+    assert np.allclose(tq["y"], ref.torque)
+    assert np.allclose(tq["x"], np.degrees(steers()))
+    parts = [t["name"] for t in chart(at, "turn_fig33")["data"]]
+    assert any("gyro" in p for p in parts)
+    for key in ("turn_fig29", "turn_fig31", "turn_fig32", "turn_family_fig", "turn_roll_fig", "turn_style_fig"):
+        assert chart(at, key)["data"]
+
+
+def test_published_variant_and_roll_slider():
+    at = app("pages/cornering.py")
+    at.radio(key="turn_variant").set_value("published").run()
+    at.slider(key="turn_roll").set_value(30.0).run()
+    tq = trace(chart(at, "turn_fig33"), "A: torque")
+    assert 100 <= np.min(tq["y"]) and np.max(tq["y"]) <= 108
+    at.slider(key="turn_roll").set_value(40.0).run()
+    no_exception(at)
+    ref = turn_published(ducati_848(), np.radians(40.0), steers())
+    assert np.allclose(trace(chart(at, "turn_fig33"), "A: torque")["y"], ref.torque)
+
+
+def test_csv_equals_core_and_masked_points_warn():
+    at = app("pages/cornering.py")
+    ref = turn_corrected(ducati_848(), np.radians(30.0), steers())
+    assert download(at, "turn_csv_A") == to_csv(turning_columns(
+        turn_corrected(ducati_848(), np.array([np.radians(30.0)])[:, None], np.asarray(steers())[None, :])))
+    assert ref.valid.all()
+    at.slider(key="turn_roll").set_value(70.0).run()
+    at.slider(key="turn_steer").set_value((5.0, 30.0)).run()
+    no_exception(at)
+    assert "no steady turn" in at.warning[0].value
+    y = np.asarray(trace(chart(at, "turn_fig33"), "A: torque")["y"], dtype=float)
+    assert np.isnan(y).any() and np.isfinite(y).any()     # gaps, not numbers
+
+
+def test_caster_slider_reaches_setup():
+    at = app("pages/cornering.py")
+    at.slider(key="turn_caster.A").set_value(24.0).run()
+    no_exception(at)
+    assert np.degrees(at.session_state["setup_A"].cornering.caster) == pytest.approx(24.0)
+
+
+def test_overlay_b():
+    at = app("pages/cornering.py")
+    at.session_state["compare"] = True
+    at.run()
+    names = [t["name"] for t in chart(at, "turn_fig29")["data"]]
+    assert "A" in names and "B" in names

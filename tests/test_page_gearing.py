@@ -1,0 +1,48 @@
+"""AppTest: gearing page (issue 5)."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from motodyn_core import ducati_848
+from motodyn_core.gearing import gearing_table, sprocket_grid
+from motodyn_core.tables import gearing_columns, to_csv
+from tests.conftest import app, chart, download, no_exception, trace
+
+
+def test_defaults_render_all_parts():
+    at = app("pages/gearing.py")
+    no_exception(at)
+    for key in ("gear_speed_fig", "gear_thrust_fig", "gear_heatmap"):
+        assert chart(at, key)["data"]
+    table = at.dataframe[0].value
+    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(259.84, abs=0.01)
+    change = at.dataframe[1].value
+    assert change.loc["front -1", "rear +0"] == pytest.approx(100 * (15 / 14 - 1))
+    assert download(at, "gear_csv_A") == to_csv(gearing_columns(gearing_table(ducati_848())))
+
+
+def test_heatmap_matches_core_grid():
+    at = app("pages/gearing.py")
+    heat = trace(chart(at, "gear_heatmap"), "", 0)
+    ref = sprocket_grid(ducati_848(), np.arange(13, 18), np.arange(36, 49))
+    assert np.allclose(np.asarray(heat["z"], dtype=float).reshape(5, 13), ref["time_0_200"])
+    at.radio(key="grid_metric").set_value("top_speed").run()
+    heat = trace(chart(at, "gear_heatmap"), "", 0)
+    assert np.allclose(np.asarray(heat["z"], dtype=float).reshape(5, 13), ref["top_speed"] * 3.6)
+    csv = download(at, "gear_grid_csv").splitlines()
+    assert len(csv) == 1 + 65 and csv[0].startswith("front_teeth,rear_teeth,time_0_100_s,time_0_200_s")
+
+
+def test_rear_sprocket_slider_changes_speeds():
+    at = app("pages/gearing.py")
+    at.slider(key="gear_rear.A").set_value(44).run()
+    no_exception(at)
+    s = ducati_848()
+    s44 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, rear_sprocket=44))
+    table = at.dataframe[0].value
+    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(
+        gearing_table(s44).speed_at_10000_rpm[5] * 3.6, abs=0.01)
+    six = trace(chart(at, "gear_speed_fig"), "A gear 6")
+    assert np.max(six["y"]) == pytest.approx(gearing_table(s44).speed_at_rev_limit[5] * 3.6)
