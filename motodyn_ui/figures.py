@@ -24,8 +24,9 @@ MAX_POINTS = 500
 COLOURS = {"A": "#1f77b4", "B": "#d62728"}
 LIMIT_COLOURS = {"power": "#2ca02c", "clutch": "#9467bd", "traction": "#ff7f0e", "wheelie": "#d62728",
                  "rev_limiter": "#8c564b", "shifting": "#7f7f7f", "drag_equilibrium": "#17becf"}
-_LAYOUT = dict(template="plotly_white", margin=dict(l=50, r=20, t=60, b=40),
-               legend=dict(orientation="h", y=-0.12), hovermode="x unified")
+_LAYOUT = dict(template="plotly_white", margin=dict(l=50, r=20, t=60, b=100),
+               legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"),
+               hovermode="x unified")
 
 
 def decimate(x, y, max_points: int = MAX_POINTS):

@@ -1,0 +1,104 @@
+"""A real browser: Debian's headless Chromium against the app on 127.0.0.1 (issue 5).
+
+Screenshots of every page go to artifacts/screenshots/.
+"""
+
+import json
+
+import pytest
+
+from motodyn_core import ducati_848, setup_to_json
+from motodyn_ui.state import encode_setup
+from tests.browser import ARTIFACTS, chart_data, launch, open_page, settle, slider, streamlit_server
+
+PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 2), ("gearing", "gearing", 3),
+         ("cornering", "cornering", 7), ("setups", "setups", 0), ("errata", "errata", 1)]
+ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    with streamlit_server() as (url, _), sync_playwright() as p:
+        b = launch(p)
+        yield url, b
+        b.close()
+
+
+@pytest.fixture
+def page(browser):
+    url, b = browser
+    ctx = b.new_context(viewport={"width": 1500, "height": 1100}, accept_downloads=True)
+    pg = ctx.new_page()
+    yield url, pg
+    ctx.close()
+
+
+@pytest.mark.parametrize("path, name, charts", PAGES)
+def test_page_loads_without_error(page, path, name, charts):
+    url, pg = page
+    open_page(pg, url, path, charts)
+    assert pg.locator(ERRORS).count() == 0
+    assert pg.locator(".js-plotly-plot").count() >= charts
+    assert "Traceback" not in pg.content()
+    pg.screenshot(path=str(ARTIFACTS / f"{name}.png"), full_page=True)
+
+
+@pytest.mark.parametrize("path, label, charts", [("acceleration", "Front sprocket (A)", 2),
+                                                 ("cornering", "Roll angle (deg)", 7),
+                                                 ("gearing", "Rear sprocket (A)", 3)])
+def test_slider_press_rerenders_chart(page, path, label, charts):
+    url, pg = page
+    open_page(pg, url, path, charts)
+    before = chart_data(pg, 0)
+    s = slider(pg, label)
+    s.focus()
+    s.press("ArrowLeft")
+    settle(pg)
+    after = chart_data(pg, 0)
+    assert after != before
+    assert pg.locator(ERRORS).count() == 0
+
+
+def test_csv_download(page):
+    url, pg = page
+    open_page(pg, url, "acceleration", 2)
+    with pg.expect_download() as dl:
+        pg.get_by_text("Download run A (CSV)").click()
+    d = dl.value
+    assert d.suggested_filename == "motodyn_acceleration_corrected_ducati-848-thesis.csv"
+    lines = open(d.path()).read().splitlines()
+    assert lines[0].startswith("time_s,speed_kmh,acceleration_ms2") and len(lines) == 3002
+
+
+def test_setup_upload_bad_then_good(page, tmp_path):
+    url, pg = page
+    open_page(pg, url, "setups")
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"name": "x", "vehicle": NaN}')
+    pg.locator('[data-testid="stFileUploaderDropzoneInput"]').last.set_input_files(str(bad))
+    settle(pg)
+    assert "was not loaded into setup B" in pg.locator('[data-testid="stAlertContentError"]').first.inner_text()
+    good = tmp_path / "good.json"
+    d = json.loads(setup_to_json(ducati_848()))
+    d["name"] = "Lighter 848"
+    d["vehicle"]["mass"] = 230.0
+    good.write_text(json.dumps(d))
+    pg.locator('[data-testid="stFileUploaderDropzoneInput"]').last.set_input_files(str(good))
+    settle(pg)
+    assert "good.json loaded into setup B" in pg.content()
+    assert "Lighter 848" in pg.content()
+    pg.screenshot(path=str(ARTIFACTS / "setups-after-upload.png"), full_page=True)
+
+
+def test_link_reproduces_a_setup(page):
+    import dataclasses
+    url, pg = page
+    s = ducati_848()
+    s = dataclasses.replace(s, name="Linked 848", vehicle=dataclasses.replace(s.vehicle, mass=300.0))
+    pg.goto(f"{url}/?a={encode_setup(s)}")
+    pg.wait_for_selector('[data-testid="stApp"]')
+    settle(pg)
+    assert "Linked 848" in pg.content()
+    assert pg.locator(ERRORS).count() == 0
