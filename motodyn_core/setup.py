@@ -65,6 +65,9 @@ def check_number(name: str, value: Any, md: dict) -> float | int:
             raise ValidationError(
                 f"{name} must be a number, got {type(value).__name__} {value!r}; "
                 f"allowed {allowed}", field=name, value=value, unit=md["unit"], allowed=allowed)
+    if not math.isfinite(float(value)):
+        raise ValidationError(f"{name} = {value!r} is not a finite number; allowed {allowed}",
+                              field=name, value=value, unit=md["unit"], allowed=allowed)
     if md["integer"]:
         if float(value) != int(value):
             raise ValidationError(f"{name} = {value!r} must be a whole number; allowed {allowed}",
@@ -72,9 +75,6 @@ def check_number(name: str, value: Any, md: dict) -> float | int:
         value = int(value)
     else:
         value = float(value)
-    if not math.isfinite(value):
-        raise ValidationError(f"{name} = {value!r} is not a finite number; allowed {allowed}",
-                              field=name, value=value, unit=md["unit"], allowed=allowed)
     lo, hi = md["lo"], md["hi"]
     below = value <= lo if md["lo_open"] else value < lo
     above = value >= hi if md["hi_open"] else value > hi

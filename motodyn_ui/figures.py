@@ -42,15 +42,18 @@ def decimate(x, y, max_points: int = MAX_POINTS):
     if n <= max_points:
         return x, y
     buckets = max_points // 2
-    edges = np.linspace(0, n, buckets + 1).astype(int)
-    idx = [0, n - 1]
-    for a, b in zip(edges[:-1], edges[1:]):
-        seg = y[a:b]
-        if seg.size == 0 or np.all(np.isnan(seg)):
-            idx.append(a)
-            continue
-        idx.extend([a + int(np.nanargmin(seg)), a + int(np.nanargmax(seg))])
-    idx = np.unique(idx)
+    size = -(-n // buckets)
+    grid = np.pad(y, (0, buckets * size - n), constant_values=np.nan).reshape(buckets, size)
+    gap = np.isnan(grid)
+    base = np.arange(buckets) * size
+    i_min = base + np.argmin(np.where(gap, np.inf, grid), axis=1)
+    i_max = base + np.argmax(np.where(gap, -np.inf, grid), axis=1)
+    # A bucket of gaps keeps one of its NaN samples, so the plotted line keeps the gap.
+    empty = gap.all(axis=1)
+    i_min[empty] = base[empty]
+    i_max[empty] = base[empty]
+    idx = np.unique(np.concatenate([[0, n - 1], i_min, i_max]))
+    idx = idx[idx < n]
     return x[idx], y[idx]
 
 

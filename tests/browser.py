@@ -37,6 +37,13 @@ QUIET_JS = """([quiet, timeout]) => new Promise((resolve, reject) => {
 })"""
 
 
+# Marks every chart now on the page, so that its replacement by a rerun can be seen.
+MARK_JS = "() => document.querySelectorAll('.js-plotly-plot').forEach(g => { g.__motodynOld = true; })"
+# True once a chart has been redrawn: a rerun replaces the element of every chart whose figure changed.
+REDRAWN_JS = """() => Array.from(document.querySelectorAll('.js-plotly-plot'))
+  .some(g => !g.__motodynOld && g._fullLayout)"""
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -91,6 +98,15 @@ def launch(playwright):
 def settle(page, quiet_ms: int = 400, timeout_ms: int = 60000) -> float:
     """Wait until the page has finished rendering; returns the time waited [ms]."""
     return page.evaluate(QUIET_JS, [quiet_ms, timeout_ms])
+
+
+def press_and_wait(page, locator, key: str, timeout_ms: int = 60000) -> None:
+    """Press a key on a widget and wait until a chart was redrawn and the page settled."""
+    page.evaluate(MARK_JS)
+    locator.focus()
+    locator.press(key)
+    page.wait_for_function(REDRAWN_JS, timeout=timeout_ms)
+    settle(page)
 
 
 def open_page(page, url: str, path: str, charts: int = 0) -> None:

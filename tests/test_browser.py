@@ -9,7 +9,7 @@ import pytest
 
 from motodyn_core import ducati_848, setup_to_json
 from motodyn_ui.state import encode_setup
-from tests.browser import ARTIFACTS, chart_data, launch, open_page, settle, slider, streamlit_server
+from tests.browser import ARTIFACTS, chart_data, launch, open_page, press_and_wait, settle, slider, streamlit_server
 
 PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 2), ("gearing", "gearing", 3),
          ("cornering", "cornering", 7), ("setups", "setups", 0), ("errata", "errata", 1)]
@@ -52,10 +52,7 @@ def test_slider_press_rerenders_chart(page, path, label, charts):
     url, pg = page
     open_page(pg, url, path, charts)
     before = chart_data(pg, 0)
-    s = slider(pg, label)
-    s.focus()
-    s.press("ArrowLeft")
-    settle(pg)
+    press_and_wait(pg, slider(pg, label), "ArrowLeft")
     after = chart_data(pg, 0)
     assert after != before
     assert pg.locator(ERRORS).count() == 0

@@ -1,0 +1,138 @@
+"""Bad input everywhere (issue 6): every setup field, every model input, every form field.
+
+Each case either is a valid value (and then the result is finite) or is refused with a
+ValidationError whose message names the field; nothing else may happen.
+"""
+
+import dataclasses
+import json
+import math
+
+import numpy as np
+import pytest
+
+from motodyn_core import Setup, ValidationError, ducati_848, parse_tyre_code, setup_from_json
+from motodyn_core.presets import DUCATI_848
+from motodyn_core.rectilinear import AccelerationOptions, simulate_corrected, simulate_published
+from motodyn_core.turning import REASONS, roll_angle, turn_corrected, turn_published
+from tests.conftest import app, no_exception
+
+FIELDS = [(sec, k) for sec, d in DUCATI_848.items() if isinstance(d, dict) for k in d]
+BAD = {"empty": None, "zero": 0, "negative": -1.0, "nan": math.nan, "inf": math.inf, "huge": 1e12,
+       "text": "12", "list": [1], "bool": True}
+
+
+def scaled(v, f):
+    return v * f if isinstance(v, float) else v
+
+
+@pytest.mark.parametrize("section, key", FIELDS)
+@pytest.mark.parametrize("kind", [*BAD, "milli", "kilo"])
+def test_every_setup_field_against_every_kind_of_bad_value(section, key, kind):
+    d = json.loads(json.dumps(DUCATI_848))
+    orig = d[section][key]
+    d[section][key] = {"milli": scaled(orig, 1e-3), "kilo": scaled(orig, 1e3)}.get(kind, BAD.get(kind))
+    try:
+        s = Setup.from_dict(d)
+    except ValidationError as exc:
+        assert section in str(exc), str(exc)
+        assert key in str(exc) or section == "tyres", str(exc)
+        return
+    # Accepted: only a value within the field's allowed range, and the models still run finitely.
+    run = simulate_corrected(s, AccelerationOptions(duration=5.0))
+    assert np.all(np.isfinite(run.speed)) and np.all(np.isfinite(run.front_load))
+    res = turn_corrected(s, np.radians(30), np.radians([1.0, 5.0]))
+    assert np.all(np.isfinite(res.torque[res.valid]))
+
+
+@pytest.mark.parametrize("code", ["", " ", "abc", "180/55", "0/55-17", "180/-5-17", "180/55-0", "180/55-17.5.5",
+                                  "1e3/55-17", "nan/55-17", "180/55-17-17", "180\x00/55-17", "180/55–17",
+                                  "9" * 400, "180/55 ZR17 999999W"])
+def test_malformed_tyre_codes(code):
+    with pytest.raises(ValidationError, match="tyre|rim|size code"):
+        parse_tyre_code(code)
+
+
+@pytest.mark.parametrize("roll, steer, reason", [
+    (0.0, 5.0, 1), (90.0, 5.0, 1), (-10.0, 5.0, 1), (math.nan, 5.0, 1), (math.inf, 5.0, 1), (1e9, 5.0, 1),
+    (30.0, 0.0, 2), (30.0, -1.0, 2), (30.0, 31.0, 2), (30.0, math.nan, 2), (0.0, 0.0, 1),
+])
+def test_roll_and_steer_out_of_domain_are_masked_with_a_reason(roll, steer, reason):
+    for model in (turn_published, turn_corrected):
+        r = model(ducati_848(), math.radians(roll), math.radians(steer))
+        assert not r.valid and r.reason == REASONS[reason]
+        assert math.isnan(r.torque)
+
+
+def test_roll_near_90_degrees_never_gives_inf():
+    r = turn_corrected(ducati_848(), np.radians(np.linspace(80, 89.999, 200))[:, None],
+                       np.radians(np.linspace(0.1, 30, 50))[None, :])
+    assert np.all(np.isfinite(r.torque[r.valid]))
+    assert np.all(np.isnan(r.torque[~r.valid]))
+
+
+@pytest.mark.parametrize("bad", [[[1, 2], [3]], "thirty", {"roll": 1}])
+def test_wrong_types_for_angles(bad):
+    with pytest.raises(ValidationError):
+        turn_corrected(ducati_848(), bad, 0.1)
+
+
+@pytest.mark.parametrize("gear", [0, 7, -1, 2.5, "2", None, True])
+def test_bad_gears(gear):
+    with pytest.raises(ValidationError, match="gear"):
+        simulate_published(ducati_848(), gear)
+
+
+def test_big_setup_files_and_deep_nesting():
+    with pytest.raises(ValidationError, match="larger than|bytes"):
+        setup_from_json(b" " * (3 * 1024 * 1024))
+    with pytest.raises(ValidationError, match="nested|object"):
+        setup_from_json("[" * 30_000 + "]" * 30_000)
+    nested = {"name": "x"}
+    for _ in range(500):
+        nested = {"vehicle": nested}
+    with pytest.raises(ValidationError):
+        setup_from_json(json.dumps(nested)[:60_000])
+
+
+def test_upload_size_is_capped_in_streamlit_config():
+    import tomllib
+    from tests.conftest import ROOT
+    cfg = tomllib.loads((ROOT / ".streamlit" / "config.toml").read_text())
+    assert cfg["server"]["maxUploadSize"] == 1
+
+
+def test_roll_angle_rejects_cg_below_tyre():
+    with pytest.raises(ValidationError, match="below the centre of gravity"):
+        roll_angle(0.5, cg_height=0.05, section_radius=0.09)
+
+
+# ---------------------------------------------------------------- the setups form, every field
+
+FORM_FIELDS = [(sec, f.name) for sec in ("vehicle", "transmission", "cornering", "engine")
+               for f in dataclasses.fields(getattr(ducati_848(), sec)) if "unit" in f.metadata]
+
+
+@pytest.fixture(scope="module")
+def setups_page():
+    return app("pages/setups.py")
+
+
+@pytest.mark.parametrize("section, key", FORM_FIELDS)
+@pytest.mark.parametrize("value", [0.0, -5.0, 1e9])
+def test_form_field_bad_values_keep_the_setup(setups_page, section, key, value):
+    at = setups_page
+    at.session_state["setup_A"] = ducati_848()
+    at.session_state["rev_A"] += 1
+    at.run()
+    at.number_input(key=f"set_A.{section}.{key}").set_value(int(value) if key.endswith("sprocket") else value)
+    at.button[0].click().run()
+    no_exception(at)
+    after = at.session_state["setup_A"]
+    errors = [e.value for e in at.error]
+    if errors:
+        assert any(key in e for e in errors), errors
+        assert after == ducati_848()
+    else:
+        shown = getattr(getattr(after, section), key)
+        assert shown == pytest.approx(value) or key in ("caster", "steering_lock", "rev_limit")
