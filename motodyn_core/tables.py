@@ -6,7 +6,6 @@ extend them, never rename or drop one.
 
 from __future__ import annotations
 
-import io
 import math
 
 import numpy as np
@@ -116,29 +115,24 @@ def metrics_record(m: Metrics) -> dict:
     }
 
 
-def _cell(x) -> str:
-    if isinstance(x, (bool, np.bool_)):
-        return "true" if x else "false"
-    if isinstance(x, (int, np.integer)):
-        return str(int(x))
-    if isinstance(x, (float, np.floating)):
-        # Masked points are empty cells, never "nan".
-        return "" if not math.isfinite(x) else format(float(x), ".12g")
-    return str(x)
+def _cells(values: np.ndarray) -> list[str]:
+    """One column's cells: floats with 12 significant digits, masked (NaN) points empty."""
+    a = np.ravel(values)
+    if a.dtype.kind == "f":
+        return ["" if not math.isfinite(x) else format(x, ".12g") for x in a.tolist()]
+    if a.dtype.kind == "b":
+        return ["true" if x else "false" for x in a.tolist()]
+    return [_quote(str(x)) for x in a.tolist()]
 
 
 def to_csv(columns: dict) -> str:
     """CSV text of equal-length columns; deterministic to the byte for the same input."""
     names = list(columns)
-    data = [np.ravel(np.asarray(columns[n])) for n in names]
+    data = [_cells(np.asarray(columns[n])) for n in names]
     n = {len(d) for d in data}
     if len(n) > 1:
         raise ValueError(f"columns differ in length: {sorted(n)}")
-    buf = io.StringIO()
-    buf.write(",".join(names) + "\n")
-    for row in zip(*(d.tolist() for d in data)):
-        buf.write(",".join(_quote(_cell(x)) for x in row) + "\n")
-    return buf.getvalue()
+    return ",".join(names) + "\n" + "".join(",".join(row) + "\n" for row in zip(*data))
 
 
 def _quote(s: str) -> str:

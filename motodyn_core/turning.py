@@ -162,9 +162,11 @@ def _inputs(setup: Setup, roll, steer):
 
 def _finish(variant, phi, delta, ok, status, values: dict, iterations=0) -> TurningResult:
     out = {}
+    all_ok = bool(np.all(ok))
     for k in _ARRAY_FIELDS:
         arr = np.broadcast_to(np.asarray(values[k], dtype=float), phi.shape)
-        arr = np.where(ok, arr, np.nan)
+        # Masked points are NaN; ``status`` says why.
+        arr = np.array(arr) if all_ok else np.where(ok, arr, np.nan)
         out[k] = float(arr) if arr.ndim == 0 else arr
     scalar = phi.ndim == 0
     return TurningResult(variant=variant, roll=float(phi) if scalar else phi,
@@ -196,31 +198,36 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
     g, p, E, m, h, b = 9.8, v.wheelbase, c.caster, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
     lf = (1 - c.front_camber_stiffness) * fi / c.front_cornering_stiffness
     lr = (1 - c.rear_camber_stiffness) * fi / c.rear_cornering_stiffness
-    A = math.cos(E) * L / np.cos(fi) + lr - lf
+    cfi, sfi, cL, sL = np.cos(fi), np.sin(fi), np.cos(L), np.sin(L)
+    clr, slr = np.cos(lr), np.sin(lr)
+    A = math.cos(E) * L / cfi + lr - lf
+    cA, sA = np.cos(A), np.sin(A)
     with np.errstate(divide="ignore", invalid="ignore"):
-        rcr = p / (np.tan(A - lf) * np.cos(lr) + np.sin(lr))
-        speed = np.sqrt(np.tan(fi) * g * rcr)
+        rcr = p / (np.tan(A - lf) * clr + slr)
+        speed = np.sqrt(sfi / cfi * g * rcr)
         omega = speed / rcr
-    xg = b - rcr * np.sin(lr)
-    yg = h * np.sin(fi) - rcr * np.cos(lr)
-    zg = -h * np.cos(fi)
-    xr = -rcr * np.sin(lr)
-    yr = -rcr * np.cos(lr)
-    fa = 0.5 * v.air_density * v.drag_area * speed ** 2
-    ixz = m * xg * zg + c.rear_roll_inertia * np.cos(fi)
-    nf = (-ixz * omega ** 2 + m * g * xg - m * g * xr + fa * zg) / p
+    om2 = omega * omega
+    xr = -rcr * slr
+    yr = -rcr * clr
+    xg = b + xr
+    yg = h * sfi + yr
+    zg = -h * cfi
+    fa = 0.5 * v.air_density * v.drag_area * speed * speed
+    ixz = m * xg * zg + c.rear_roll_inertia * cfi
+    nf = (-ixz * om2 + m * g * xg - m * g * xr + fa * zg) / p
     nr = m * g - nf
-    den = (p + xr) * np.cos(A) + yr * np.sin(A) - xr * np.cos(A) - yr * np.sin(A)
-    fsf = (-m * yg * omega ** 2 * xr + fa * yg + m * xg * omega ** 2 * yr - fa * yr) / den
-    fsr = -m * yg * omega ** 2 - fsf * np.cos(A)
-    s = fsf * np.sin(A) - m * xg * omega ** 2 + fa
-    an = c.front_wheel_radius * np.cos(L) * math.sin(E) / np.sqrt(1 - (np.sin(L) * math.sin(E)) ** 2)
-    beta = np.arcsin(np.cos(L) * np.sin(fi) + np.cos(fi) * np.sin(L) * math.sin(E))
+    den = (p + xr) * cA + yr * sA - xr * cA - yr * sA
+    fsf = (-m * yg * om2 * xr + fa * yg + m * xg * om2 * yr - fa * yr) / den
+    fsr = -m * yg * om2 - fsf * cA
+    s = fsf * sA - m * xg * om2 + fa
+    se = math.sin(E)
+    an = c.front_wheel_radius * cL * se / np.sqrt(1 - (sL * se) ** 2)
+    beta = np.arcsin(cL * sfi + cfi * sL * se)
     torque = -(fsf * np.cos(beta) - nf * np.sin(beta)) * an
     no_turn = ok & ~(np.isfinite(rcr) & (rcr > 0) & np.isfinite(torque))
     status[no_turn] = _RADIUS
     ok = ok & ~no_turn
-    kin = math.cos(E) * L / np.cos(fi)
+    kin = math.cos(E) * L / cfi
     zero = np.zeros_like(fi)
     return _finish("published", phi_in, delta_in, ok, status, dict(
         front_sideslip=lf, rear_sideslip=lr, kinematic_steer=kin, effective_steer=A, radius=rcr,

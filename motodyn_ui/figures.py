@@ -3,10 +3,16 @@
 Display units at this edge only (km/h, degrees, rpm). Long time series are
 decimated by :func:`decimate` (min and max per bucket, so peaks survive),
 because the browser's drawing, not the physics, sets the page's latency.
+
+Figures are assembled from plain trace and layout dicts and wrapped without
+Plotly's per-property validation (``_validate=False``, as plotly.express does):
+validation cost ten times the rest of a rerun. The tests check the structure.
 """
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 
 import numpy as np
@@ -14,33 +20,30 @@ import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
 from motodyn_core.rectilinear import AccelerationRun
-from motodyn_core.setup import RPM
 from motodyn_core.tyre import TyreSize
 
 KMH = 3.6
 DEG = 180.0 / math.pi
-#: Points per trace after decimation (two per bucket).
-MAX_POINTS = 500
+#: Points per trace after decimation: two per bucket, about one bucket per 3 px of a panel.
+MAX_POINTS = 200
 COLOURS = {"A": "#1f77b4", "B": "#d62728"}
 LIMIT_COLOURS = {"power": "#2ca02c", "clutch": "#9467bd", "traction": "#ff7f0e", "wheelie": "#d62728",
                  "rev_limiter": "#8c564b", "shifting": "#7f7f7f", "drag_equilibrium": "#17becf"}
-_LAYOUT = dict(template="plotly_white", margin=dict(l=50, r=20, t=60, b=100),
-               legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"),
-               hovermode="x unified")
+_BASE = dict(margin=dict(l=50, r=20, t=60, b=100),
+             legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"), hovermode="x unified")
 
 
-def decimate(x, y, max_points: int = MAX_POINTS):
-    """Keep the minimum and maximum of y in each of max_points/2 buckets of x.
+def decimate_index(y, max_points: int = MAX_POINTS) -> np.ndarray:
+    """Indices that keep the minimum and maximum of y in each of max_points/2 buckets.
 
-    The first and last points and every bucket's extremes stay, so the plotted
-    curve has the same peaks as the full one. Inputs shorter than ``max_points``
-    are returned unchanged.
+    The first and last samples and every bucket's extremes stay, so the plotted
+    curve has the same peaks as the full one; a bucket of NaN keeps one NaN, so
+    gaps stay gaps. Inputs no longer than ``max_points`` keep every index.
     """
-    x = np.asarray(x)
     y = np.asarray(y, dtype=float)
-    n = x.size
+    n = y.size
     if n <= max_points:
-        return x, y
+        return np.arange(n)
     buckets = max_points // 2
     size = -(-n // buckets)
     grid = np.pad(y, (0, buckets * size - n), constant_values=np.nan).reshape(buckets, size)
@@ -48,20 +51,55 @@ def decimate(x, y, max_points: int = MAX_POINTS):
     base = np.arange(buckets) * size
     i_min = base + np.argmin(np.where(gap, np.inf, grid), axis=1)
     i_max = base + np.argmax(np.where(gap, -np.inf, grid), axis=1)
-    # A bucket of gaps keeps one of its NaN samples, so the plotted line keeps the gap.
     empty = gap.all(axis=1)
     i_min[empty] = base[empty]
     i_max[empty] = base[empty]
     idx = np.unique(np.concatenate([[0, n - 1], i_min, i_max]))
-    idx = idx[idx < n]
-    return x[idx], y[idx]
+    return idx[idx < n]
 
 
-def _line(x, y, name, colour, *, dash=None, group=None, show=True, width=2, decim=True):
+def decimate(x, y, max_points: int = MAX_POINTS):
+    """(x, y) reduced by :func:`decimate_index`."""
+    idx = decimate_index(y, max_points)
+    return np.asarray(x)[idx], np.asarray(y, dtype=float)[idx]
+
+
+def _figure(data: list, layout: dict) -> go.Figure:
+    return go.Figure(data=data, layout=layout, _validate=False)
+
+
+@functools.lru_cache(maxsize=None)
+def _grid_layout(rows: int, cols: int, titles: tuple, hspace: float, vspace: float) -> dict:
+    """Axis domains and titles of a subplot grid, computed once per shape."""
+    return make_subplots(rows=rows, cols=cols, subplot_titles=list(titles), horizontal_spacing=hspace,
+                         vertical_spacing=vspace).layout.to_plotly_json()
+
+
+def _layout(title: str, height: int, grid: tuple | None = None, **extra) -> dict:
+    lay = copy.deepcopy(_grid_layout(*grid)) if grid else {}
+    lay.update(copy.deepcopy(_BASE))
+    lay.update(title=dict(text=title), height=height)
+    lay.update(extra)
+    return lay
+
+
+def _axis(i: int) -> str:
+    return "" if i == 1 else str(i)
+
+
+def _line(x, y, name, colour, *, dash=None, group=None, show=True, width=2, axis=1, decim=True, **kw):
     if decim:
         x, y = decimate(x, y)
-    return go.Scatter(x=x, y=y, name=name, mode="lines", legendgroup=group or name, showlegend=show,
-                      line=dict(color=colour, dash=dash, width=width))
+    return dict(type="scatter", x=np.asarray(x), y=np.asarray(y, dtype=float), name=name, mode="lines",
+                legendgroup=group or name, showlegend=show, xaxis=f"x{_axis(axis)}", yaxis=f"y{_axis(axis)}",
+                line=dict(color=colour, dash=dash, width=width), **kw)
+
+
+def _set_axes(lay: dict, n: int, **props) -> None:
+    for i in range(1, n + 1):
+        for ax in ("xaxis", "yaxis"):
+            key = f"{ax}{_axis(i)}"
+            lay.setdefault(key, {}).update(props.get(ax, {}))
 
 
 # ---------------------------------------------------------------- tyre
@@ -75,27 +113,26 @@ def tyre_section_figure(tyre: TyreSize, code: str) -> go.Figure:
     theta = np.linspace(theta0, math.pi - theta0, 120)
     xs = t * np.cos(theta)
     ys = yc + t * np.sin(theta)
-    fig = go.Figure()
-    fig.add_trace(go.Scatter(x=np.r_[xs, xs[0]], y=np.r_[ys, ys[0]], fill="toself", mode="lines",
-                             name="tyre", line=dict(color="#333"), fillcolor="rgba(60,60,60,0.35)"))
-    rim_w = 2 * half
-    fig.add_shape(type="rect", x0=-rim_w / 2, x1=rim_w / 2, y0=-25, y1=0, fillcolor="#bbb",
-                  line=dict(color="#888"))
-    fig.add_annotation(x=0, y=h + 12, text=f"W = {w:.0f} mm", showarrow=False)
-    fig.add_annotation(x=half + 30, y=h / 2, text=f"H = {h:.1f} mm", showarrow=False, xanchor="left")
-    fig.add_annotation(x=0, y=yc, text=f"t = {t:.0f} mm", showarrow=False)
-    fig.add_annotation(x=0, y=-12, text="rim", showarrow=False)
+    data = [dict(type="scatter", x=np.r_[xs, xs[0]], y=np.r_[ys, ys[0]], fill="toself", mode="lines",
+                 name="tyre", line=dict(color="#333"), fillcolor="rgba(60,60,60,0.35)")]
     lim = max(w, h * 2) * 0.75 + 40
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, title=f"Cross-section of {code} (to scale)",
-                      showlegend=False, height=320)
-    fig.update_xaxes(range=[-lim, lim], title="mm")
-    fig.update_yaxes(range=[-40, h + 40], title="mm", scaleanchor="x", scaleratio=1)
-    return fig
+    lay = _layout(f"Cross-section of {code} (to scale)", 320, showlegend=False, hovermode="closest",
+                  margin=dict(l=50, r=20, t=60, b=40),
+                  shapes=[dict(type="rect", x0=-half, x1=half, y0=-25, y1=0, fillcolor="#bbb",
+                               line=dict(color="#888"))],
+                  annotations=[dict(x=0, y=h + 12, text=f"W = {w:.0f} mm", showarrow=False),
+                               dict(x=half + 30, y=h / 2, text=f"H = {h:.1f} mm", showarrow=False,
+                                    xanchor="left"),
+                               dict(x=0, y=yc, text=f"t = {t:.0f} mm", showarrow=False),
+                               dict(x=0, y=-12, text="rim", showarrow=False)],
+                  xaxis=dict(range=[-lim, lim], title=dict(text="mm")),
+                  yaxis=dict(range=[-40, h + 40], title=dict(text="mm"), scaleanchor="x", scaleratio=1))
+    return _figure(data, lay)
 
 
 # ---------------------------------------------------------------- acceleration
 
-#: Titles, units and axes of graphic.m (Figure 19).
+#: Attribute, title, scale and axes of each panel of graphic.m (Figure 19).
 PANELS = [("speed", "speed (Km/h)", KMH, (0, 300)),
           ("acceleration", "acceleration (m/s2)", 1.0, (0, 15)),
           ("drag", "aerodynamic (N)", 1.0, (0, 1000)),
@@ -114,223 +151,210 @@ def _intervals(t, mask):
     return [(t[a], t[b]) for a, b in zip(starts, ends)]
 
 
+def _limit_traces(run: AccelerationRun, label: str, axis: int) -> list:
+    """The acceleration as one trace per governing limit, joined to its neighbours, gaps elsewhere."""
+    idx = decimate_index(run.acceleration, 2 * MAX_POINTS)
+    t, y, lim = run.time[idx], run.acceleration[idx], run.limit[idx]
+    out = []
+    for name, colour in LIMIT_COLOURS.items():
+        sel = lim == name
+        if not sel.any():
+            continue
+        show = sel | np.r_[sel[1:], False] | np.r_[False, sel[:-1]]
+        keep = show | np.r_[show[1:], False]      # one NaN before each segment is enough for a gap
+        ys = np.where(show, y, np.nan)[keep]
+        out.append(_line(t[keep], ys, f"{label}: {name.replace('_', ' ')}", colour, group=f"limit-{name}",
+                         width=2.5, axis=axis, decim=False))
+    return out
+
+
 def acceleration_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
     """Figure 20: the six outputs of rectilinear_motion.mdl, A solid and B dashed.
 
     The acceleration of the first run is coloured by what limits it, and the
     intervals with its front wheel up (front load <= 0) are shaded on the load panels.
     """
-    fig = make_subplots(rows=2, cols=3, subplot_titles=[p[1] for p in PANELS],
-                        horizontal_spacing=0.07, vertical_spacing=0.14)
-    first = True
-    for label, run in runs.items():
-        colour, dash = COLOURS.get(label, "#444"), None if first else "dash"
-        for i, (name, _, scale, _) in enumerate(PANELS):
-            r, c = divmod(i, 3)
-            y = getattr(run, name) * scale
-            if name == "acceleration" and first:
-                for lim, col in LIMIT_COLOURS.items():
-                    sel = run.limit == lim
-                    if not sel.any():
-                        continue
-                    # Each limit's own samples, joined to their neighbours so no segment is lost.
-                    show = sel | np.r_[sel[1:], False] | np.r_[False, sel[:-1]]
-                    ys = np.where(show, y, np.nan)
-                    tx, yx = decimate(run.time, ys)
-                    fig.add_trace(go.Scatter(x=tx, y=yx, mode="lines", name=f"{label}: {lim.replace('_', ' ')}",
-                                             legendgroup=f"limit-{lim}", line=dict(color=col, width=2.5)),
-                                  row=r + 1, col=c + 1)
+    data, shapes = [], []
+    for k, (label, run) in enumerate(runs.items()):
+        colour, dash = COLOURS.get(label, "#444"), None if k == 0 else "dash"
+        for i, (name, _, scale, _) in enumerate(PANELS, 1):
+            if name == "acceleration" and k == 0:
+                data.extend(_limit_traces(run, label, i))
                 continue
-            fig.add_trace(_line(run.time, y, f"{label}: {run.setup_name} ({run.variant})", colour, dash=dash,
-                                group=label, show=(i == 0)), row=r + 1, col=c + 1)
-        if first:
+            data.append(_line(run.time, getattr(run, name) * scale, f"{label}: {run.setup_name} ({run.variant})",
+                              colour, dash=dash, group=label, show=(i == 1), axis=i))
+        if k == 0:
             for t0, t1 in _intervals(run.time, run.front_load <= 1e-6):
-                for col in (2, 3):
-                    fig.add_vrect(x0=t0, x1=max(t1, t0 + 0.02), fillcolor="rgba(214,39,40,0.15)", line_width=0,
-                                  row=2, col=col)
-        first = False
-    late = {name: [] for name, *_ in PANELS}
-    for run in runs.values():
-        sel = run.time >= 0.5
-        for name, _, scale, _ in PANELS:
-            late[name].append(getattr(run, name)[sel] * scale)
-    for i, (name, _, _, (lo, hi)) in enumerate(PANELS):
-        data = np.concatenate(late[name]) if late[name] else np.array([lo, hi])
-        r, c = divmod(i, 3)
-        top = max(hi, float(np.nanmax(data)) * 1.05)
-        bottom = min(lo, float(np.nanmin(data)) * (1.05 if np.nanmin(data) < 0 else 0.95))
-        fig.update_yaxes(range=[bottom, top], row=r + 1, col=c + 1)
-        fig.update_xaxes(range=[0, float(max(run.time[-1] for run in runs.values()))], row=r + 1, col=c + 1,
-                         title="time (s)" if r == 1 else None)
-    fig.update_layout(**_LAYOUT, height=620, title="Outputs of the rectilinear motion model (Figure 20)")
-    return fig
+                for ax in (5, 6):
+                    shapes.append(dict(type="rect", xref=f"x{ax}", yref=f"y{ax} domain", x0=t0,
+                                       x1=max(t1, t0 + 0.02), y0=0, y1=1, fillcolor="rgba(214,39,40,0.15)",
+                                       line=dict(width=0), layer="below"))
+    lay = _layout("Outputs of the rectilinear motion model (Figure 20)", 620,
+                  (2, 3, tuple(p[1] for p in PANELS), 0.07, 0.14), shapes=shapes)
+    t_end = float(max(run.time[-1] for run in runs.values()))
+    for i, (name, _, scale, (lo, hi)) in enumerate(PANELS, 1):
+        late = np.concatenate([getattr(r, name)[r.time >= 0.5] * scale for r in runs.values()])
+        top = max(hi, float(np.nanmax(late)) * 1.05)
+        low = float(np.nanmin(late))
+        bottom = min(lo, low * (1.05 if low < 0 else 0.95))
+        lay[f"yaxis{_axis(i)}"]["range"] = [bottom, top]
+        lay[f"xaxis{_axis(i)}"]["range"] = [0, t_end]
+        if i > 3:
+            lay[f"xaxis{_axis(i)}"]["title"] = dict(text="time (s)")
+    return _figure(data, lay)
 
 
 def two_gears_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
     """Figure 21: speed and acceleration of the same machine in two gears."""
-    fig = make_subplots(rows=1, cols=2, subplot_titles=["speed (Km/h)", "acceleration (m/s2)"])
     palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"]
+    data = []
     for k, (label, run) in enumerate(runs.items()):
         col = palette[k % len(palette)]
-        fig.add_trace(_line(run.time, run.speed * KMH, label, col, group=label), row=1, col=1)
-        fig.add_trace(_line(run.time, run.acceleration, label, col, group=label, show=False), row=1, col=2)
-    fig.update_yaxes(range=[0, 300], row=1, col=1)
-    fig.update_yaxes(range=[0, 15], row=1, col=2)
-    fig.update_xaxes(title="time (s)")
-    fig.update_layout(**_LAYOUT, height=380, title="Acceleration in two gears (Figure 21)")
-    return fig
+        data.append(_line(run.time, run.speed * KMH, label, col, axis=1))
+        data.append(_line(run.time, run.acceleration, label, col, show=False, axis=2))
+    lay = _layout("Acceleration in two gears (Figure 21)", 380,
+                  (1, 2, ("speed (Km/h)", "acceleration (m/s2)"), 0.1, 0.1))
+    lay["yaxis"]["range"] = [0, 300]
+    lay["yaxis2"]["range"] = [0, 15]
+    _set_axes(lay, 2, xaxis=dict(title=dict(text="time (s)")))
+    return _figure(data, lay)
 
 
 # ---------------------------------------------------------------- gearing
 
 def speed_per_gear_figure(tables: dict, rev_limit_rpm: float) -> go.Figure:
     """Road speed in each gear against engine speed, up to the rev limit."""
-    fig = go.Figure()
-    rpm = np.linspace(0, rev_limit_rpm, 40)
-    for k, (label, table) in enumerate(tables.items()):
-        for g, v10k in zip(table.gear, table.speed_at_10000_rpm):
-            fig.add_trace(go.Scatter(x=rpm, y=v10k * rpm / 10000 * KMH, mode="lines", name=f"{label} gear {g}",
-                                     legendgroup=label,
-                                     line=dict(color=COLOURS.get(label), dash=None if k == 0 else "dash")))
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, height=420, title="Road speed per gear",
-                      xaxis_title="engine speed (rpm)", yaxis_title="speed (km/h)")
-    return fig
+    rpm = np.array([0.0, rev_limit_rpm])
+    data = [dict(type="scatter", x=rpm, y=v10k * rpm / 10000 * KMH, mode="lines", name=f"{label} gear {g}",
+                 legendgroup=label, line=dict(color=COLOURS.get(label), dash=None if k == 0 else "dash"))
+            for k, (label, table) in enumerate(tables.items())
+            for g, v10k in zip(table.gear, table.speed_at_10000_rpm)]
+    lay = _layout("Road speed per gear", 420, hovermode="closest",
+                  xaxis=dict(title=dict(text="engine speed (rpm)")), yaxis=dict(title=dict(text="speed (km/h)")))
+    return _figure(data, lay)
 
 
 def thrust_figure(curves: dict) -> go.Figure:
     """Thrust per gear against speed, with drag + rolling resistance and the limits."""
-    fig = go.Figure()
+    data, shapes = [], []
     for k, (label, c) in enumerate(curves.items()):
         dash = None if k == 0 else "dash"
         v = c.speed * KMH
         for g in range(c.thrust.shape[0]):
-            y = np.where(c.in_range[g], c.thrust[g], np.nan)
-            fig.add_trace(go.Scatter(x=v, y=y, mode="lines", name=f"{label} gear {g + 1}", legendgroup=label,
-                                     line=dict(color=COLOURS.get(label), dash=dash, width=1.8)))
-        fig.add_trace(go.Scatter(x=v, y=c.resistance, mode="lines", name=f"{label} drag + rolling",
-                                 line=dict(color="black", dash=dash)))
-        fig.add_trace(go.Scatter(x=[v[0], v[-1]], y=[c.wheelie_limit] * 2, mode="lines",
-                                 name=f"{label} wheelie limit", line=dict(color="#d62728", dash="dot")))
+            data.append(_line(v, np.where(c.in_range[g], c.thrust[g], np.nan), f"{label} gear {g + 1}",
+                              COLOURS.get(label), dash=dash, group=label, width=1.8, decim=False))
+        data.append(_line(v, c.resistance, f"{label} drag + rolling", "black", dash=dash, decim=False))
+        data.append(_line(v[[0, -1]], [c.wheelie_limit] * 2, f"{label} wheelie limit", "#d62728", dash="dot",
+                          decim=False))
         if math.isfinite(c.traction_limit):
-            fig.add_trace(go.Scatter(x=[v[0], v[-1]], y=[c.traction_limit] * 2, mode="lines",
-                                     name=f"{label} traction limit", line=dict(color="#ff7f0e", dash="dot")))
-        for vs in c.shift_speed:
-            fig.add_vline(x=vs * KMH, line=dict(color="#999", width=1, dash="dot"))
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, height=460,
-                      title="Thrust per gear (dotted verticals: best shift points)",
-                      xaxis_title="speed (km/h)", yaxis_title="thrust at the rear wheel (N)")
-    fig.update_yaxes(range=[0, 4000])
-    return fig
+            data.append(_line(v[[0, -1]], [c.traction_limit] * 2, f"{label} traction limit", "#ff7f0e",
+                              dash="dot", decim=False))
+        shapes += [dict(type="line", xref="x", yref="y domain", x0=vs * KMH, x1=vs * KMH, y0=0, y1=1,
+                        line=dict(color="#999", width=1, dash="dot")) for vs in c.shift_speed]
+    lay = _layout("Thrust per gear (dotted verticals: best shift points)", 460, hovermode="closest",
+                  shapes=shapes, xaxis=dict(title=dict(text="speed (km/h)")),
+                  yaxis=dict(title=dict(text="thrust at the rear wheel (N)"), range=[0, 4000]))
+    return _figure(data, lay)
 
 
 def heatmap_figure(grid: dict, metric: str) -> go.Figure:
     """Front x rear sprocket heatmap of ``"time_0_200"`` [s] or ``"top_speed"`` [km/h]."""
     z = grid[metric] * (KMH if metric == "top_speed" else 1.0)
-    text = np.where(np.isfinite(z), np.char.mod("%.2f" if metric != "top_speed" else "%.1f",
-                                                np.nan_to_num(z)), "not reached")
+    fmt = "%.1f" if metric == "top_speed" else "%.2f"
+    text = np.where(np.isfinite(z), np.char.mod(fmt, np.nan_to_num(z)), "not reached")
     title = "0-200 km/h time (s)" if metric == "time_0_200" else "top speed (km/h)"
-    fig = go.Figure(go.Heatmap(z=z, x=grid["rear"][0], y=grid["front"][:, 0], text=text,
-                               texttemplate="%{text}", colorscale="Viridis_r" if metric == "time_0_200" else "Viridis",
-                               colorbar=dict(title=title), hovertemplate="front %{y} / rear %{x}: %{text}<extra></extra>"))
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, height=420, title=f"Sprocket grid: {title}",
-                      xaxis_title="rear sprocket (teeth)", yaxis_title="front sprocket (teeth)")
-    return fig
+    data = [dict(type="heatmap", z=z, x=grid["rear"][0], y=grid["front"][:, 0], text=text,
+                 texttemplate="%{text}", colorscale="Viridis", reversescale=metric == "time_0_200",
+                 colorbar=dict(title=dict(text=title)),
+                 hovertemplate="front %{y} / rear %{x}: %{text}<extra></extra>")]
+    lay = _layout(f"Sprocket grid: {title}", 420, hovermode="closest",
+                  xaxis=dict(title=dict(text="rear sprocket (teeth)")),
+                  yaxis=dict(title=dict(text="front sprocket (teeth)")))
+    return _figure(data, lay)
 
 
 # ---------------------------------------------------------------- cornering
 
-def _steer_traces(fig, results: dict, attr: str, scale: float, row=None, col=None, name_suffix=""):
-    for k, (label, res) in enumerate(results.items()):
-        x = np.ravel(res.steer) * DEG
-        y = np.ravel(getattr(res, attr)) * scale
-        tr = go.Scatter(x=x, y=y, mode="lines", name=f"{label}{name_suffix}", legendgroup=label,
-                        showlegend=(row in (None, 1) and col in (None, 1)),
-                        line=dict(color=COLOURS.get(label), dash=None if k == 0 else "dash"), connectgaps=False)
-        if row is None:
-            fig.add_trace(tr)
-        else:
-            fig.add_trace(tr, row=row, col=col)
+def _steer_traces(results: dict, attr: str, scale: float, axis: int = 1, suffix: str = "") -> list:
+    return [dict(type="scatter", x=np.ravel(res.steer) * DEG, y=np.ravel(getattr(res, attr)) * scale,
+                 mode="lines", name=f"{label}{suffix}", legendgroup=label, showlegend=axis == 1,
+                 xaxis=f"x{_axis(axis)}", yaxis=f"y{_axis(axis)}", connectgaps=False,
+                 line=dict(color=COLOURS.get(label), dash=None if k == 0 else "dash"))
+            for k, (label, res) in enumerate(results.items())]
 
 
 def radius_speed_figure(results: dict) -> go.Figure:
     """Figure 29: turn radius and speed against steering angle."""
-    fig = make_subplots(rows=1, cols=2, subplot_titles=["turn radius R_cr (m)", "speed (km/h)"])
-    _steer_traces(fig, results, "radius", 1.0, 1, 1)
-    _steer_traces(fig, results, "speed", KMH, 1, 2)
-    fig.update_xaxes(title="steering angle (deg)")
-    fig.update_layout(**_LAYOUT, height=380, title="Curvature and velocity (Figure 29)")
-    return fig
+    data = _steer_traces(results, "radius", 1.0, 1) + _steer_traces(results, "speed", KMH, 2)
+    lay = _layout("Curvature and velocity (Figure 29)", 380,
+                  (1, 2, ("turn radius R_cr (m)", "speed (km/h)"), 0.1, 0.1))
+    _set_axes(lay, 2, xaxis=dict(title=dict(text="steering angle (deg)")))
+    return _figure(data, lay)
 
 
 def tyre_forces_figure(results: dict) -> go.Figure:
     """Figure 31: vertical loads and lateral forces of both tyres against steer."""
     names = [("front_load", "Front load N_f (N)"), ("rear_load", "Rear load N_r (N)"),
              ("front_lateral", "Front lateral force F_sf (N)"), ("rear_lateral", "Rear lateral force F_sr (N)")]
-    fig = make_subplots(rows=2, cols=2, subplot_titles=[n[1] for n in names], vertical_spacing=0.16)
-    for i, (attr, _) in enumerate(names):
-        _steer_traces(fig, results, attr, 1.0, i // 2 + 1, i % 2 + 1)
-    fig.update_xaxes(title="steering angle (deg)", row=2)
-    fig.update_layout(**_LAYOUT, height=560, title="Forces acting in the tyres (Figure 31)")
-    return fig
+    data = [tr for i, (attr, _) in enumerate(names, 1) for tr in _steer_traces(results, attr, 1.0, i)]
+    lay = _layout("Forces acting in the tyres (Figure 31)", 560, (2, 2, tuple(n[1] for n in names), 0.1, 0.16))
+    for i in (3, 4):
+        lay[f"xaxis{i}"]["title"] = dict(text="steering angle (deg)")
+    return _figure(data, lay)
 
 
 def thrust_steer_figure(results: dict) -> go.Figure:
     """Figure 32: the thrust that holds the speed, against steer."""
-    fig = go.Figure()
-    _steer_traces(fig, results, "thrust", 1.0)
-    fig.update_layout(**_LAYOUT, height=360, title="Motorcycle thrust (Figure 32)",
-                      xaxis_title="steering angle (deg)", yaxis_title="thrust S (N)")
-    return fig
+    lay = _layout("Motorcycle thrust (Figure 32)", 360, xaxis=dict(title=dict(text="steering angle (deg)")),
+                  yaxis=dict(title=dict(text="thrust S (N)")))
+    return _figure(_steer_traces(results, "thrust", 1.0), lay)
 
 
 def torque_figure(results: dict) -> go.Figure:
     """Figure 33: handlebar torque against steer, with the corrected model's parts."""
-    fig = go.Figure()
-    _steer_traces(fig, results, "torque", 1.0, name_suffix=": torque")
+    data = _steer_traces(results, "torque", 1.0, suffix=": torque")
     first_label, first = next(iter(results.items()))
     if first.variant == "corrected":
         for attr, col in (("torque_tyre", "#2ca02c"), ("torque_gyro", "#9467bd"),
                           ("torque_weight", "#8c564b"), ("torque_centrifugal", "#17becf")):
-            fig.add_trace(go.Scatter(x=np.ravel(first.steer) * DEG, y=np.ravel(getattr(first, attr)),
-                                     mode="lines", name=f"{first_label}: {attr.split('_')[1]} part",
-                                     line=dict(color=col, dash="dot", width=1.5)))
-    fig.update_layout(**_LAYOUT, height=400, title="Torque in the handlebar (Figure 33)",
-                      xaxis_title="steering angle (deg)", yaxis_title="torque (N m)")
-    return fig
+            data.append(dict(type="scatter", x=np.ravel(first.steer) * DEG, y=np.ravel(getattr(first, attr)),
+                             mode="lines", name=f"{first_label}: {attr.split('_')[1]} part",
+                             line=dict(color=col, dash="dot", width=1.5)))
+    lay = _layout("Torque in the handlebar (Figure 33)", 400, xaxis=dict(title=dict(text="steering angle (deg)")),
+                  yaxis=dict(title=dict(text="torque (N m)")))
+    return _figure(data, lay)
 
 
 def roll_family_figure(result, attr: str = "torque", label: str = "torque (N m)") -> go.Figure:
     """A family of curves against steer, one per roll angle (rows of a grid result)."""
-    fig = go.Figure()
     rolls = np.asarray(result.roll)[:, 0] * DEG
     steer = np.asarray(result.steer)[0] * DEG
     values = np.asarray(getattr(result, attr))
-    for i, r in enumerate(rolls):
-        fig.add_trace(go.Scatter(x=steer, y=values[i], mode="lines", name=f"roll {r:.0f} deg"))
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, height=400, title=f"Roll sweep: {label}",
-                      xaxis_title="steering angle (deg)", yaxis_title=label)
-    return fig
+    data = [dict(type="scatter", x=steer, y=values[i], mode="lines", name=f"roll {r:.0f} deg")
+            for i, r in enumerate(rolls)]
+    lay = _layout(f"Roll sweep: {label}", 400, hovermode="closest",
+                  xaxis=dict(title=dict(text="steering angle (deg)")), yaxis=dict(title=dict(text=label)))
+    return _figure(data, lay)
 
 
 def roll_angle_figure(ideal_deg, curves: dict) -> go.Figure:
     """Figures 26-27: motorcycle roll against ideal roll for several tyres or CG heights."""
-    fig = go.Figure()
-    fig.add_trace(go.Scatter(x=ideal_deg, y=ideal_deg, mode="lines", name="thin tyre (ideal)",
-                             line=dict(color="black", dash="dot")))
-    for name, roll in curves.items():
-        fig.add_trace(go.Scatter(x=ideal_deg, y=np.asarray(roll) * DEG, mode="lines", name=name))
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, height=380,
-                      title="Roll angle with tyre width and centre of gravity (Figures 26-27)",
-                      xaxis_title="ideal roll angle (deg)", yaxis_title="motorcycle roll angle (deg)")
-    return fig
+    data = [dict(type="scatter", x=ideal_deg, y=ideal_deg, mode="lines", name="thin tyre (ideal)",
+                 line=dict(color="black", dash="dot"))]
+    data += [dict(type="scatter", x=ideal_deg, y=np.asarray(roll) * DEG, mode="lines", name=name)
+             for name, roll in curves.items()]
+    lay = _layout("Roll angle with tyre width and centre of gravity (Figures 26-27)", 380, hovermode="closest",
+                  xaxis=dict(title=dict(text="ideal roll angle (deg)")),
+                  yaxis=dict(title=dict(text="motorcycle roll angle (deg)")))
+    return _figure(data, lay)
 
 
 def riding_style_figure(styles: dict) -> go.Figure:
     """Figure 28: the motorcycle's roll for the same turn in each riding style."""
     names = list(styles)
     vals = [styles[n] * DEG for n in names]
-    fig = go.Figure(go.Bar(x=names, y=vals, text=[f"{v:.1f} deg" for v in vals], textposition="outside",
-                           marker_color=["#1f77b4", "#d62728", "#2ca02c", "#9467bd"][:len(names)]))
-    fig.update_layout(**{**_LAYOUT, "hovermode": "closest"}, height=360, title="Driving style (Figure 28)",
-                      yaxis_title="motorcycle roll angle (deg)", yaxis_range=[0, max(vals) * 1.2])
-    return fig
+    data = [dict(type="bar", x=names, y=vals, text=[f"{v:.1f} deg" for v in vals], textposition="outside",
+                 marker=dict(color=["#1f77b4", "#d62728", "#2ca02c", "#9467bd"][:len(names)]))]
+    lay = _layout("Driving style (Figure 28)", 360, hovermode="closest",
+                  yaxis=dict(title=dict(text="motorcycle roll angle (deg)"), range=[0, max(vals) * 1.2]))
+    return _figure(data, lay)

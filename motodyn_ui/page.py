@@ -26,10 +26,18 @@ def slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "setup"
 
 
-def csv_download(label: str, columns: dict, *, what: str, variant: str, setup_name: str, key: str) -> None:
-    """A download button for columns as CSV, named after what, variant and setup."""
-    st.download_button(label, data=to_csv(columns), file_name=f"motodyn_{what}_{variant}_{slug(setup_name)}.csv",
-                       mime="text/csv", key=key)
+def csv_download(label: str, columns, *, what: str, variant: str, setup_name: str, key: str) -> None:
+    """A download button for columns as CSV, named after what, variant and setup.
+
+    ``columns`` is a dict of columns or a function returning one. The CSV is made
+    when the button is clicked: formatting thousands of rows on every rerun, and
+    re-rendering a button whose file changed, cost more than the physics.
+    """
+    def make() -> str:
+        return to_csv(columns() if callable(columns) else columns)
+
+    st.download_button(label, data=make, file_name=f"motodyn_{what}_{variant}_{slug(setup_name)}.csv",
+                       mime="text/csv", key=key, on_click="ignore")
 
 
 def compare_table(records: dict, labels: dict | None = None) -> pd.DataFrame:

@@ -57,6 +57,8 @@ def put(which: str, setup: Setup, *, from_widget: bool = False) -> None:
     st.session_state[_key(which)] = setup
     if not from_widget:
         st.session_state[f"rev_{which}"] += 1
+    # Pages run as fragments, so the entry point's own sync may not run: keep the link current here.
+    sync_query_params()
 
 
 def edit_target() -> str:

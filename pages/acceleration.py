@@ -54,17 +54,17 @@ with st.expander("Launch and shift options (corrected model)", expanded=False):
     losses = o1.checkbox("Driveline losses", key=k("acc_losses", True))
     consistent = o3.checkbox("Loads consistent with f_w", key=k("acc_consistent", True))
 
+
 def run_all():
     options = AccelerationOptions(clutch_launch=clutch, launch_speed=launch * RPM, shifting=shifting,
                                   shift_speed=None if best else shift_rpm * RPM, shift_time=shift_time,
                                   traction_limit=traction, friction_coefficient=mu, wheelie_limit=wheelie,
                                   rev_limiter=rev, driveline_losses=losses, consistent_loads=consistent,
                                   start_gear=gear)
-    return options, {lab: cached.acceleration(s, variant, gear, options)
-                     for lab, s in page.setups_in_view().items()}
+    setups = page.setups_in_view()
+    return options, setups, {lab: cached.acceleration(s, variant, gear, options) for lab, s in setups.items()}
 
-
-options, results = page.compute_or_last("acceleration", run_all, "Cannot run this setup")
+options, setups, results = page.compute_or_last("acceleration", run_all, "Cannot run this setup")
 runs = {lab: r for lab, (r, _) in results.items()}
 labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear", "top_speed_rpm": "rpm at top speed",
           "top_speed_limit": "top speed limited by", "max_speed_kmh": "max speed in run (km/h)",
@@ -74,18 +74,21 @@ labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear
 left, right = st.columns([1, 3])
 with left:
     st.subheader("Metrics")
-    st.dataframe(page.compare_table({lab: metrics_record(m) for lab, (_, m) in results.items()}, labels),
-                 key="acc_metrics")
+    st.table(page.compare_table({lab: metrics_record(m) for lab, (_, m) in results.items()}, labels))
     for lab, run in runs.items():
-        page.csv_download(f"Download run {lab} (CSV)", acceleration_columns(run), what="acceleration",
-                          variant=run.variant, setup_name=run.setup_name, key=f"acc_csv_{lab}")
+        page.csv_download(f"Download run {lab} (CSV)", lambda run=run: acceleration_columns(run),
+                          what="acceleration", variant=run.variant, setup_name=run.setup_name, key=f"acc_csv_{lab}")
 with right:
-    st.plotly_chart(figures.acceleration_figure(runs), key="acc_fig20")
-
-st.subheader("Two gears (Figure 21)")
-gear2 = st.slider("Compare with gear", 1, len(state.get("A").transmission.gears), key=k("acc_gear2", 2))
-single = dataclasses.replace(options, shifting=False)
-pair = page.compute_or_last("two_gears", lambda: {
-    f"gear {g}": cached.acceleration(state.get("A"), variant, g, dataclasses.replace(single, start_gear=g))[0]
-    for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
-st.plotly_chart(figures.two_gears_figure(pair), key="acc_fig21")
+    # One chart at a time: the browser's drawing of each chart, not the physics, sets the latency.
+    view = st.radio("Chart", ["Figure 20: the six outputs", "Figure 21: the same run in two gears"],
+                    horizontal=True, key=k("acc_view", "Figure 20: the six outputs"), label_visibility="collapsed")
+    if view.startswith("Figure 20"):
+        st.plotly_chart(figures.acceleration_figure(runs), key="acc_fig20")
+    else:
+        gear2 = st.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key=k("acc_gear2", 2))
+        single = dataclasses.replace(options, shifting=False)
+        pair = page.compute_or_last("two_gears", lambda: {
+            f"gear {g}": cached.acceleration(setups["A"], variant, g, dataclasses.replace(single, start_gear=g))[0]
+            for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
+        st.plotly_chart(figures.two_gears_figure(pair), key="acc_fig21")
+        st.caption("Figure 21 runs setup A in each gear without shifting.")

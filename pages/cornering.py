@@ -38,42 +38,56 @@ for lab, res in results.items():
         st.warning(f"Setup {lab}: {bad.sum()} of {bad.size} points have no steady turn and are left blank: "
                    + "; ".join(reasons))
 
+view = st.radio("Charts", ["Figures 29 and 33: radius, speed and handlebar torque",
+                          "Figures 31 and 32: tyre forces and thrust"], horizontal=True,
+                key=k("turn_view", "Figures 29 and 33: radius, speed and handlebar torque"))
 a, b = st.columns(2)
-a.plotly_chart(figures.radius_speed_figure(results), key="turn_fig29")
-b.plotly_chart(figures.torque_figure(results), key="turn_fig33")
-a, b = st.columns([3, 2])
-a.plotly_chart(figures.tyre_forces_figure(results), key="turn_fig31")
-b.plotly_chart(figures.thrust_steer_figure(results), key="turn_fig32")
+if view.startswith("Figures 29"):
+    a.plotly_chart(figures.radius_speed_figure(results), key="turn_fig29")
+    b.plotly_chart(figures.torque_figure(results), key="turn_fig33")
+else:
+    a.plotly_chart(figures.tyre_forces_figure(results), key="turn_fig31")
+    b.plotly_chart(figures.thrust_steer_figure(results), key="turn_fig32")
 for lab, res in results.items():
     page.csv_download(f"Download sweep {lab} (CSV)", turning_columns(res), what="cornering", variant=variant,
                       setup_name=state.get(lab).name, key=f"turn_csv_{lab}")
 
-st.subheader("Roll sweep")
-r1, r2 = st.columns([1, 3])
-rolls = r1.multiselect("Roll angles (deg)", [10, 15, 20, 25, 30, 35, 40, 45, 50, 55],
-                       key=k("turn_family", [20, 30, 40, 50]))
-quantity = r1.selectbox("Quantity", ["torque", "speed", "radius", "front_load", "front_lateral", "thrust"],
-                        key=k("turn_family_q", "torque"))
-if rolls:
-    fam = cached.turning(state.get("A"), variant, tuple(np.radians(sorted(rolls))), steers)
-    r2.plotly_chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig")
 
-st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
-s = state.get("A")
-h = s.cornering.rear_cg_height
-q1, q2 = st.columns(2)
-ideal = np.radians(np.linspace(0, 55, 56))
-curves = {f"{w} mm tyre, h = {h:.3f} m": roll_angle(ideal, cg_height=h, section_radius=w / 2000)
-          for w in (120, 160, 180, 200)}
-curves[f"supermotard: 180 mm, h = {h + 0.15:.3f} m"] = roll_angle(ideal, cg_height=h + 0.15, section_radius=0.09)
-q1.plotly_chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig")
-with q2:
-    ideal_one = st.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
-    rider = st.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
-    shift = st.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
-    t = s.section_radius
-    m = s.cornering.rear_mass
-    styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
-    rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=t,
-                                    cg_offset=combined_cg_offset(m, rider, y)) for name, y in styles.items()}
-    st.plotly_chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
+def roll_sweep() -> None:
+    """A family of curves against steer for several roll angles (setup A)."""
+    st.subheader("Roll sweep")
+    r1, r2 = st.columns([1, 3])
+    rolls = r1.multiselect("Roll angles (deg)", [10, 15, 20, 25, 30, 35, 40, 45, 50, 55],
+                           key=k("turn_family", [20, 30, 40, 50]))
+    quantity = r1.selectbox("Quantity", ["torque", "speed", "radius", "front_load", "front_lateral", "thrust"],
+                            key=k("turn_family_q", "torque"))
+    if rolls:
+        fam = cached.turning(state.get("A"), st.session_state["turn_variant"], tuple(np.radians(sorted(rolls))),
+                             steers)
+        r2.plotly_chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig")
+
+
+def roll_angles() -> None:
+    """Roll angle with tyre width and riding style (2.3.1-2.3.2)."""
+    st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
+    s = state.get("A")
+    h = s.cornering.rear_cg_height
+    q1, q2 = st.columns(2)
+    ideal = np.radians(np.linspace(0, 55, 56))
+    curves = {f"{w} mm tyre, h = {h:.3f} m": roll_angle(ideal, cg_height=h, section_radius=w / 2000)
+              for w in (120, 160, 180, 200)}
+    curves[f"supermotard: 180 mm, h = {h + 0.15:.3f} m"] = roll_angle(ideal, cg_height=h + 0.15,
+                                                                      section_radius=0.09)
+    q1.plotly_chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig")
+    with q2:
+        ideal_one = st.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
+        rider = st.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
+        shift = st.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
+        styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
+        rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
+                                        cg_offset=combined_cg_offset(s.cornering.rear_mass, rider, y))
+                       for name, y in styles.items()}
+        st.plotly_chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
+
+roll_sweep()
+roll_angles()

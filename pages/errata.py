@@ -24,7 +24,6 @@ def at(res, attr, scale=1.0):
     v = float(np.asarray(getattr(res, attr))[0, i]) * scale
     return f"{v:.2f}" if math.isfinite(v) else "no steady turn"
 
-
 deg = 180 / math.pi
 rows = [
     ("1. Tyre law", "Table 9's stiffnesses are force per radian (Sharp 1971), but the listing's sideslip "
@@ -46,8 +45,8 @@ rows = [
      "torque also balances the front wheel's gyroscopic moment and the front assembly's weight and "
      "centrifugal force. Its unit is N m.", "handlebar torque (N m)", at(pub, "torque"), at(cor, "torque")),
 ]
-st.dataframe(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
-             .set_index("erratum"), key="err_table")
+st.table(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
+             .set_index("erratum"))
 
 fig = go.Figure()
 for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None)):

@@ -59,7 +59,8 @@ def form(which: str) -> None:
             except ValidationError as exc:
                 st.error(f"Setup {which} unchanged: {exc}")
             else:
-                st.success(f"Setup {which} updated.")
+                st.session_state["_loaded"] = f"Setup {which} updated."
+                st.rerun()   # the sidebar shows the setups' names
 
 
 def pairs(text: str, sep: str, what: str) -> list[list[float]]:
@@ -107,7 +108,6 @@ def load_upload(which: str) -> None:
         state.flash(f"{up.name} was not loaded into setup {which}: {exc}")
     else:
         st.session_state["_loaded"] = f"{up.name} loaded into setup {which}."
-
 
 tabs = st.tabs([f"Setup {w}: {state.get(w).name}" for w in state.WHICH])
 for tab, which in zip(tabs, state.WHICH):

@@ -20,7 +20,7 @@ with left:
                                     mm["radius_mm"], mm["section_radius_mm"]]},
                          index=["section width W (mm)", "sidewall height (mm)", "rim diameter (mm)",
                                 "overall diameter (mm)", "radius (mm)", "cross-section radius t (mm)"])
-    st.dataframe(table.style.format("{:.1f}"), key="tyre_table")
+    st.table(table.style.format("{:.1f}"))
     st.metric("Rolling radius for the acceleration model", f"{tyre.radius:.4f} m")
     page.csv_download("Download dimensions (CSV)", {k: [v] for k, v in {"code": code, **mm}.items()},
                       what="tyre", variant="tire-m", setup_name=code, key="tyre_csv")

@@ -10,15 +10,17 @@ import numpy as np
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-DOWNLOADS: dict[str, bytes] = {}
+DOWNLOADS: dict[str, object] = {}
 
 
 @pytest.fixture(autouse=True, scope="session")
 def _capture_downloads():
-    """Keep the bytes of every file Streamlit stores, so tests can read download buttons."""
+    """Keep every file (or deferred file maker) Streamlit registers, so tests can read downloads."""
+    from streamlit.runtime.media_file_manager import MediaFileManager
     from streamlit.runtime.memory_media_file_storage import MemoryMediaFileStorage
 
     original = MemoryMediaFileStorage.load_and_get_id
+    original_deferred = MediaFileManager.add_deferred
 
     def load_and_get_id(self, path_or_data, mimetype, kind, filename=None):
         file_id = original(self, path_or_data, mimetype, kind, filename)
@@ -26,9 +28,16 @@ def _capture_downloads():
             DOWNLOADS[file_id] = bytes(path_or_data)
         return file_id
 
+    def add_deferred(self, data_callable, *args, **kwargs):
+        file_id = original_deferred(self, data_callable, *args, **kwargs)
+        DOWNLOADS[file_id] = data_callable
+        return file_id
+
     MemoryMediaFileStorage.load_and_get_id = load_and_get_id
+    MediaFileManager.add_deferred = add_deferred
     yield
     MemoryMediaFileStorage.load_and_get_id = original
+    MediaFileManager.add_deferred = original_deferred
 
 
 def app(page: str = "app.py"):
@@ -43,7 +52,11 @@ def download(at, key: str) -> str:
     """Text of the download button with ``key``."""
     btn = [b for b in at.get("download_button") if b.proto.id.endswith(key)]
     assert btn, f"no download button {key}"
-    file_id = btn[0].proto.url.rsplit("/", 1)[1].split(".")[0]
+    proto = btn[0].proto
+    if proto.HasField("deferred_file_id"):
+        data = DOWNLOADS[proto.deferred_file_id]()   # what a click would produce
+        return data.decode() if isinstance(data, bytes) else data
+    file_id = proto.url.rsplit("/", 1)[1].split(".")[0]
     return DOWNLOADS[file_id].decode()
 
 

@@ -11,8 +11,8 @@ from motodyn_core import ducati_848, setup_to_json
 from motodyn_ui.state import encode_setup
 from tests.browser import ARTIFACTS, chart_data, launch, open_page, press_and_wait, settle, slider, streamlit_server
 
-PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 2), ("gearing", "gearing", 3),
-         ("cornering", "cornering", 7), ("setups", "setups", 0), ("errata", "errata", 1)]
+PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 1), ("gearing", "gearing", 3),
+         ("cornering", "cornering", 5), ("setups", "setups", 0), ("errata", "errata", 1)]
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
 
 
@@ -45,8 +45,8 @@ def test_page_loads_without_error(page, path, name, charts):
     pg.screenshot(path=str(ARTIFACTS / f"{name}.png"), full_page=True)
 
 
-@pytest.mark.parametrize("path, label, charts", [("acceleration", "Front sprocket (A)", 2),
-                                                 ("cornering", "Roll angle (deg)", 7),
+@pytest.mark.parametrize("path, label, charts", [("acceleration", "Front sprocket (A)", 1),
+                                                 ("cornering", "Roll angle (deg)", 5),
                                                  ("gearing", "Rear sprocket (A)", 3)])
 def test_slider_press_rerenders_chart(page, path, label, charts):
     url, pg = page
@@ -60,7 +60,7 @@ def test_slider_press_rerenders_chart(page, path, label, charts):
 
 def test_csv_download(page):
     url, pg = page
-    open_page(pg, url, "acceleration", 2)
+    open_page(pg, url, "acceleration", 1)
     with pg.expect_download() as dl:
         pg.get_by_text("Download run A (CSV)").click()
     d = dl.value

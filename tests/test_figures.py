@@ -101,9 +101,10 @@ def test_acceleration_sliders_never_plot_nan(front, rear, primary, mass, cda, cg
         assert not np.any(np.isinf(y)), name
     for name, y in ys(fig, with_gaps=False):
         assert np.all(np.isfinite(y)), name
-    # Every limit that governs some instant has its coloured segment.
+    # Every limit that governs a plotted instant has its coloured segment.
     groups = {tr.legendgroup for tr in fig.data}
-    assert {f"limit-{lim}" for lim in set(run.limit)} <= groups
+    shown = run.limit[figures.decimate_index(run.acceleration, 2 * figures.MAX_POINTS)]
+    assert {f"limit-{lim}" for lim in set(shown)} <= groups
     csv = to_csv(acceleration_columns(run))
     assert "nan" not in csv and "inf" not in csv
 

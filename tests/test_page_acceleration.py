@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from motodyn_core import ducati_848
-from motodyn_core.rectilinear import AccelerationOptions, compute_metrics, simulate_corrected, simulate_published
+from motodyn_core.rectilinear import compute_metrics, simulate_corrected, simulate_published
 from motodyn_core.tables import acceleration_columns, to_csv
 from tests.conftest import app, chart, download, no_exception, trace
 
@@ -34,8 +34,12 @@ def test_defaults_render_figure_20_and_21():
     names = [t.get("name", "") for t in fig["data"]]
     assert any("wheelie" in n for n in names) and any("power" in n for n in names)
     assert any(s.get("type") == "rect" for s in fig["layout"].get("shapes", []))
+    at.radio(key="acc_view").set_value("Figure 21: the same run in two gears").run()
+    no_exception(at)
     fig21 = chart(at, "acc_fig21")
     assert {t["name"] for t in fig21["data"]} == {"gear 1", "gear 2"}
+    at.slider(key="acc_gear2").set_value(4).run()
+    assert {t["name"] for t in chart(at, "acc_fig21")["data"]} == {"gear 1", "gear 4"}
 
 
 def test_sprocket_slider_changes_chart_and_matches_core():
@@ -90,7 +94,7 @@ def test_overlay_b_and_metrics_difference():
     no_exception(at)
     names = [t.get("name", "") for t in chart(at, "acc_fig20")["data"]]
     assert any(n.startswith("B:") for n in names)
-    table = at.dataframe[0].value
+    table = at.table[0].value
     assert list(table.columns) == ["A", "B", "B - A"]
     m14 = compute_metrics(simulate_corrected(at.session_state["setup_A"]))
     assert float(table.loc["0-100 km/h (s)", "A"]) == pytest.approx(m14.time_0_100, abs=0.005)

@@ -22,8 +22,13 @@ def test_defaults_match_core():
     assert np.allclose(tq["x"], np.degrees(steers()))
     parts = [t["name"] for t in chart(at, "turn_fig33")["data"]]
     assert any("gyro" in p for p in parts)
-    for key in ("turn_fig29", "turn_fig31", "turn_fig32", "turn_family_fig", "turn_roll_fig", "turn_style_fig"):
+    for key in ("turn_fig29", "turn_family_fig", "turn_roll_fig", "turn_style_fig"):
         assert chart(at, key)["data"]
+    at.radio(key="turn_view").set_value("Figures 31 and 32: tyre forces and thrust").run()
+    no_exception(at)
+    forces = chart(at, "turn_fig31")
+    assert np.allclose(trace(forces, "A", 0)["y"], ref.front_load)
+    assert np.allclose(trace(chart(at, "turn_fig32"), "A")["y"], ref.thrust)
 
 
 def test_published_variant_and_roll_slider():

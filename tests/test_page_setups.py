@@ -2,7 +2,7 @@
 
 import pytest
 
-from motodyn_core import ducati_848, setup_from_json, setup_to_json
+from motodyn_core import ducati_848, setup_from_json
 from motodyn_ui.state import decode_setup, encode_setup
 from tests.conftest import app, download, no_exception
 
@@ -88,7 +88,7 @@ def test_link_with_a_setup_loads_it():
 def test_errata_page_shows_both_variants():
     at = app("pages/errata.py")
     no_exception(at)
-    df = at.dataframe[0].value
+    df = at.table[0].value
     pub = float(df.loc["7. Handlebar torque", "as published"])
     cor = float(df.loc["7. Handlebar torque", "corrected"])
     assert 100 < pub < 108 and abs(cor) < 5

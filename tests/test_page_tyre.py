@@ -21,7 +21,7 @@ def test_home_names_the_preset_and_links_every_page():
 def test_tyre_defaults_to_the_rear_tyre():
     at = app("pages/tyre.py")
     no_exception(at)
-    df = at.dataframe[0].value
+    df = at.table[0].value
     assert df.loc["radius (mm)", "value"] == pytest.approx(314.9)
     assert df.loc["cross-section radius t (mm)", "value"] == pytest.approx(90.0)
     fig = chart(at, "tyre_fig")
@@ -32,7 +32,7 @@ def test_new_code_updates_table_figure_and_csv():
     at = app("pages/tyre.py")
     at.text_input(key="tyre_code").set_value("130/90-16").run()
     no_exception(at)
-    assert at.dataframe[0].value.loc["radius (mm)", "value"] == pytest.approx(320.2)
+    assert at.table[0].value.loc["radius (mm)", "value"] == pytest.approx(320.2)
     csv = download(at, "tyre_csv").splitlines()
     assert csv[0].split(",")[:7] == ["code", "width_mm", "height_mm", "rim_mm", "diameter_mm", "radius_mm",
                                      "section_radius_mm"]
@@ -44,7 +44,7 @@ def test_bad_code_shows_error_and_keeps_last_tyre():
     at.text_input(key="tyre_code").set_value("180/55").run()
     no_exception(at)
     assert "not a size code" in at.error[0].value
-    assert at.dataframe[0].value.loc["radius (mm)", "value"] == pytest.approx(314.9)
+    assert at.table[0].value.loc["radius (mm)", "value"] == pytest.approx(314.9)
 
 
 def test_apply_to_setup_b():

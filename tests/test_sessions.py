@@ -11,7 +11,6 @@ import dataclasses
 import os
 import time
 
-import numpy as np
 import pytest
 
 from motodyn_core import ducati_848
@@ -52,7 +51,7 @@ async def drive(browser, url: str, i: int, log: list) -> None:
     ctx = await browser.new_context(viewport={"width": 1400, "height": 1000})
     page = await ctx.new_page()
     await page.goto(f"{url}/acceleration?a={encode_setup(session_setup(i))}")
-    await page.wait_for_function("document.querySelectorAll('.js-plotly-plot').length >= 2", timeout=90000)
+    await page.wait_for_function("document.querySelectorAll('.js-plotly-plot').length >= 1", timeout=90000)
     await page.evaluate(QUIET_JS, [400, 90000])
     slider = page.locator(f'input[type="range"][aria-label="{LABEL}"]').first
     presses = 0
@@ -88,7 +87,7 @@ def test_eight_sessions_at_once_keep_their_own_setups():
             # Warm up: the first session imports the UI libraries into the server; measure after that.
             warm = await browser.new_page()
             await warm.goto(f"{url}/acceleration")
-            await warm.wait_for_function("document.querySelectorAll('.js-plotly-plot').length >= 2",
+            await warm.wait_for_function("document.querySelectorAll('.js-plotly-plot').length >= 1",
                                          timeout=90000)
             await warm.close()
             rss_start = rss_mb(pid)
