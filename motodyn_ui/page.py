@@ -61,7 +61,7 @@ def _fmt(x) -> str:
         return "yes" if x else "no"
     if isinstance(x, float):
         return f"{x:.2f}"
-    return str(x)
+    return str(x).replace("_", " ")
 
 
 def setups_in_view() -> dict:
@@ -90,3 +90,8 @@ def compute_or_last(key: str, compute, what: str):
         st.stop()
     store[key] = result
     return result
+
+
+def chart(fig, *, key: str, where=None) -> None:
+    """Draw a figure as built, without Streamlit's theme (which costs a third of a chart's redraw)."""
+    (where or st).plotly_chart(fig, key=key, theme=None)

@@ -34,9 +34,9 @@ with c3:
                 min_value=0.15, max_value=0.8, step=0.01)
 with c4:
     state.bound(st.slider, f"CG height, m ({which})", "vehicle.cg_height", key="acc_cgh",
-                min_value=0.3, max_value=0.8, step=0.005)
+                min_value=0.3, max_value=0.8, step=0.005, format="%.3f")
     state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
-                min_value=0.4, max_value=1.0, step=0.005)
+                min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
 
 with st.expander("Launch and shift options (corrected model)", expanded=False):
     o1, o2, o3 = st.columns(3)
@@ -83,12 +83,12 @@ with right:
     view = st.radio("Chart", ["Figure 20: the six outputs", "Figure 21: the same run in two gears"],
                     horizontal=True, key=k("acc_view", "Figure 20: the six outputs"), label_visibility="collapsed")
     if view.startswith("Figure 20"):
-        st.plotly_chart(figures.acceleration_figure(runs), key="acc_fig20")
+        page.chart(figures.acceleration_figure(runs), key="acc_fig20")
     else:
         gear2 = st.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key=k("acc_gear2", 2))
         single = dataclasses.replace(options, shifting=False)
         pair = page.compute_or_last("two_gears", lambda: {
             f"gear {g}": cached.acceleration(setups["A"], variant, g, dataclasses.replace(single, start_gear=g))[0]
             for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
-        st.plotly_chart(figures.two_gears_figure(pair), key="acc_fig21")
+        page.chart(figures.two_gears_figure(pair), key="acc_fig21")
         st.caption("Figure 21 runs setup A in each gear without shifting.")

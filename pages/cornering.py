@@ -25,9 +25,9 @@ with c2:
                 to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)
 with c3:
     state.bound(st.slider, f"Trail, m ({which})", "cornering.trail", key="turn_trail",
-                min_value=0.05, max_value=0.15, step=0.001)
+                min_value=0.05, max_value=0.15, step=0.001, format="%.3f")
     state.bound(st.slider, f"CG height, m ({which})", "cornering.rear_cg_height", key="turn_cgh",
-                min_value=0.4, max_value=0.9, step=0.005)
+                min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
 
 steers = tuple(np.radians(np.linspace(steer[0], steer[1], 120)))
 results = {lab: cached.turning(s, variant, (math.radians(roll),), steers) for lab, s in page.setups_in_view().items()}
@@ -43,11 +43,11 @@ view = st.radio("Charts", ["Figures 29 and 33: radius, speed and handlebar torqu
                 key=k("turn_view", "Figures 29 and 33: radius, speed and handlebar torque"))
 a, b = st.columns(2)
 if view.startswith("Figures 29"):
-    a.plotly_chart(figures.radius_speed_figure(results), key="turn_fig29")
-    b.plotly_chart(figures.torque_figure(results), key="turn_fig33")
+    page.chart(figures.radius_speed_figure(results), key="turn_fig29", where=a)
+    page.chart(figures.torque_figure(results), key="turn_fig33", where=b)
 else:
-    a.plotly_chart(figures.tyre_forces_figure(results), key="turn_fig31")
-    b.plotly_chart(figures.thrust_steer_figure(results), key="turn_fig32")
+    page.chart(figures.tyre_forces_figure(results), key="turn_fig31", where=a)
+    page.chart(figures.thrust_steer_figure(results), key="turn_fig32", where=b)
 for lab, res in results.items():
     page.csv_download(f"Download sweep {lab} (CSV)", turning_columns(res), what="cornering", variant=variant,
                       setup_name=state.get(lab).name, key=f"turn_csv_{lab}")
@@ -64,7 +64,8 @@ def roll_sweep() -> None:
     if rolls:
         fam = cached.turning(state.get("A"), st.session_state["turn_variant"], tuple(np.radians(sorted(rolls))),
                              steers)
-        r2.plotly_chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig")
+        page.chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig",
+                   where=r2)
 
 
 def roll_angles() -> None:
@@ -78,7 +79,7 @@ def roll_angles() -> None:
               for w in (120, 160, 180, 200)}
     curves[f"supermotard: 180 mm, h = {h + 0.15:.3f} m"] = roll_angle(ideal, cg_height=h + 0.15,
                                                                       section_radius=0.09)
-    q1.plotly_chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig")
+    page.chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig", where=q1)
     with q2:
         ideal_one = st.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
         rider = st.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
@@ -87,7 +88,7 @@ def roll_angles() -> None:
         rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
                                         cg_offset=combined_cg_offset(s.cornering.rear_mass, rider, y))
                        for name, y in styles.items()}
-        st.plotly_chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
+        page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
 
 roll_sweep()
 roll_angles()

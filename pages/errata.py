@@ -54,7 +54,7 @@ for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None))
                              line=dict(dash=dash)))
 fig.update_layout(template="plotly_white", height=380, title=f"Handlebar torque at {roll:.0f} deg of roll",
                   xaxis_title="steering angle (deg)", yaxis_title="torque (N m)")
-st.plotly_chart(fig, key="err_fig")
+page.chart(fig, key="err_fig")
 
 st.subheader("Rectilinear model")
 st.markdown(

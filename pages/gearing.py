@@ -31,8 +31,9 @@ tables = {lab: t for lab, (t, _) in data.items()}
 curves = {lab: c for lab, (_, c) in data.items()}
 
 left, right = st.columns(2)
-left.plotly_chart(figures.speed_per_gear_figure(tables, state.get("A").engine.rev_limit / RPM), key="gear_speed_fig")
-right.plotly_chart(figures.thrust_figure(curves), key="gear_thrust_fig")
+page.chart(figures.speed_per_gear_figure(tables, state.get("A").engine.rev_limit / RPM), key="gear_speed_fig",
+           where=left)
+page.chart(figures.thrust_figure(curves), key="gear_thrust_fig", where=right)
 
 st.subheader("Per gear")
 for lab, t in tables.items():
@@ -63,7 +64,7 @@ def sprocket_grid_section() -> None:
     grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
         state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options),
         "Cannot score this grid")
-    st.plotly_chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
+    page.chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
     flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
             "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),
             "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() * 3.6,

@@ -39,4 +39,4 @@ with left:
                 state.put(which, new)
                 st.success(f"Setup {which}: rear tyre {code}, rolling radius {tyre.radius:.4f} m.")
 with right:
-    st.plotly_chart(figures.tyre_section_figure(tyre, code), key="tyre_fig")
+    page.chart(figures.tyre_section_figure(tyre, code), key="tyre_fig")
