@@ -8,6 +8,7 @@ import plotly.graph_objects as go
 import streamlit as st
 
 from motodyn_core.rectilinear import wheelie_threshold
+from motodyn_core.tables import turning_columns
 from motodyn_ui import cached, page, state
 
 page.header("Thesis errata", "For the active setup A: what steadyturning.m and rectilinear_motion.mdl print, "
@@ -55,6 +56,16 @@ for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None))
 fig.update_layout(template="plotly_white", height=380, title=f"Handlebar torque at {roll:.0f} deg of roll",
                   xaxis_title="steering angle (deg)", yaxis_title="torque (N m)")
 page.chart(fig, key="err_fig")
+
+
+def both_sweeps() -> dict:
+    """The published rows, then the corrected ones (the ``variant`` column tells them apart)."""
+    a, b = turning_columns(pub), turning_columns(cor)
+    return {k: np.concatenate([a[k], b[k]]) for k in a}
+
+
+page.csv_download("Download both sweeps (CSV)", both_sweeps, what="errata", variant="published-and-corrected",
+                  setup_name=s.name, key="err_csv")
 
 st.subheader("Rectilinear model")
 st.markdown(

@@ -53,6 +53,9 @@ def form(which: str) -> None:
         t[1].text_input("Rear tyre", key=f"{key}.rear")
         t[2].text_input("Gears (driven/driving teeth, first gear first)", key=f"{key}.gears")
         t[3].text_input("Power curve (rpm:CV, ...)", key=f"{key}.curve")
+        peak = max(s.engine.powers)
+        st.caption(f"Peak power {peak / CV:.1f} CV ({peak / 1000:.1f} kW) at "
+                   f"{s.engine.speeds[s.engine.powers.index(peak)] / RPM:.0f} rpm.")
         if st.form_submit_button(f"Apply to setup {which}"):
             try:
                 state.put(which, from_form(key, s), from_widget=True)   # the form already shows it

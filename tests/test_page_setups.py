@@ -93,3 +93,21 @@ def test_errata_page_shows_both_variants():
     cor = float(df.loc["7. Handlebar torque", "corrected"])
     assert 100 < pub < 108 and abs(cor) < 5
     assert float(df.loc["2. Sign of F_sf", "as published"]) < 0 < float(df.loc["2. Sign of F_sf", "corrected"])
+
+
+def test_errata_csv_holds_both_variants():
+    from motodyn_core.tables import to_csv, turning_columns
+    from motodyn_core.turning import turn_corrected, turn_published
+    import numpy as np
+    at = app("pages/errata.py")
+    text = download(at, "err_csv")
+    steers = np.radians(np.linspace(0.5, 12.5, 97))[None, :]
+    roll = np.array([np.radians(30.0)])[:, None]
+    pub = to_csv(turning_columns(turn_published(ducati_848(), roll, steers))).splitlines()
+    cor = to_csv(turning_columns(turn_corrected(ducati_848(), roll, steers))).splitlines()
+    assert text.splitlines() == pub + cor[1:]
+
+
+def test_setups_page_shows_power_in_cv_and_kw():
+    at = app("pages/setups.py")
+    assert any("140.0 CV (103.0 kW) at 10000 rpm" in c.value for c in at.caption)
