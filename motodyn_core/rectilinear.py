@@ -314,6 +314,8 @@ def simulate_published(setup: Setup, gear: int, *, duration: float = 30.0, time_
     hi_slope = (ps[-1] - ps[-2]) / (xs[-1] - xs[-2])
     x_last, p_last = float(xs[-1]), float(ps[-1])
 
+    # A scalar twin of engine_power: the integrator calls this thousands of times, and numpy's
+    # per-call overhead on one value would double the run time.
     def rhs(_t, y):
         speed = y[0]
         w = speed * ratio
