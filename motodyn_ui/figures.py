@@ -205,13 +205,18 @@ def acceleration_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
 
 
 def two_gears_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
-    """Figure 21: speed and acceleration of the same machine in two gears."""
+    """Figure 21: speed and acceleration of the same machine in two gears.
+
+    Labels are ``"gear N"`` (colour per gear) or ``"B: gear N"``, drawn dashed for setup B.
+    """
     palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"]
+    gears = list(dict.fromkeys(label.split(": ")[-1] for label in runs))
     data = []
-    for k, (label, run) in enumerate(runs.items()):
-        col = palette[k % len(palette)]
-        data.append(_line(run.time, run.speed * KMH, label, col, axis=1))
-        data.append(_line(run.time, run.acceleration, label, col, show=False, axis=2))
+    for label, run in runs.items():
+        col = palette[gears.index(label.split(": ")[-1]) % len(palette)]
+        dash = "dash" if label.startswith("B: ") else None
+        data.append(_line(run.time, run.speed * KMH, label, col, dash=dash, axis=1))
+        data.append(_line(run.time, run.acceleration, label, col, dash=dash, show=False, axis=2))
     lay = _layout("Acceleration in two gears (Figure 21)", 380,
                   (1, 2, ("speed (Km/h)", "acceleration (m/s2)"), 0.1, 0.1))
     lay["yaxis"]["range"] = [0, 300]

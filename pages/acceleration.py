@@ -88,7 +88,8 @@ with right:
         gear2 = st.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key=k("acc_gear2", 2))
         single = dataclasses.replace(options, shifting=False)
         pair = page.compute_or_last("two_gears", lambda: {
-            f"gear {g}": cached.acceleration(setups["A"], variant, g, dataclasses.replace(single, start_gear=g))[0]
-            for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
+            f"{'' if lab == 'A' else 'B: '}gear {g}":
+                cached.acceleration(s, variant, g, dataclasses.replace(single, start_gear=g))[0]
+            for lab, s in setups.items() for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
         page.chart(figures.two_gears_figure(pair), key="acc_fig21")
-        st.caption("Figure 21 runs setup A in each gear without shifting.")
+        st.caption("Figure 21 runs each setup in each gear without shifting; setup B is dashed.")

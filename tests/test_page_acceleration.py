@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from motodyn_core import ducati_848
-from motodyn_core.rectilinear import compute_metrics, simulate_corrected, simulate_published
+from motodyn_core.rectilinear import AccelerationOptions, compute_metrics, simulate_corrected, simulate_published
 from motodyn_core.tables import acceleration_columns, to_csv
 from tests.conftest import app, chart, download, no_exception, trace
 
@@ -40,6 +40,14 @@ def test_defaults_render_figure_20_and_21():
     assert {t["name"] for t in fig21["data"]} == {"gear 1", "gear 2"}
     at.slider(key="acc_gear2").set_value(4).run()
     assert {t["name"] for t in chart(at, "acc_fig21")["data"]} == {"gear 1", "gear 4"}
+    at.session_state["compare"] = True
+    at.run()
+    fig21 = chart(at, "acc_fig21")
+    assert {t["name"] for t in fig21["data"]} == {"gear 1", "gear 4", "B: gear 1", "B: gear 4"}
+    b4 = trace(fig21, "B: gear 4")
+    assert b4["line"]["dash"] == "dash"
+    ref = simulate_corrected(at.session_state["setup_B"], AccelerationOptions(shifting=False, start_gear=4))
+    assert np.max(b4["y"]) == pytest.approx(ref.speed.max() * 3.6)
 
 
 def test_sprocket_slider_changes_chart_and_matches_core():
