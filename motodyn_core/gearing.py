@@ -13,7 +13,7 @@ import numpy as np
 
 from .errors import ValidationError
 from .rectilinear import (AccelerationOptions, _first_root, _forces, _omega_cap, _shift_speeds,
-                          simulate_corrected_batch, wheelie_threshold)
+                          simulate_corrected_batch, traction_threshold, wheelie_threshold)
 from .setup import Setup
 
 __all__ = ["GearingTable", "ThrustCurves", "SprocketChange", "gearing_table", "road_speed",
@@ -156,11 +156,7 @@ def thrust_curves(setup: Setup, speed, options: AccelerationOptions | None = Non
     raw = dataclasses.replace(opts, traction_limit=False, wheelie_limit=False, clutch_launch=False)
     thrust, _, _ = _forces(setup, raw, v[None, :], r[:, None], np.zeros((r.size, 1), bool))
     _, _, resistance = _forces(setup, raw, v, r[0], np.zeros(1, bool))
-    veh = setup.vehicle
-    f = veh.rolling_coefficient if opts.consistent_loads else 0.01
-    p, b, h, mg, mu = veh.wheelbase, veh.cg_from_rear, veh.cg_height, veh.mass * veh.gravity, \
-        opts.friction_coefficient
-    traction = mu * mg * (p - b - f * h) / p / (1 - mu * h / p) if mu * h / p < 1 else np.inf
+    traction = traction_threshold(setup, opts.friction_coefficient, consistent_loads=opts.consistent_loads)
     shift = _shift_speeds(setup, opts, r[None, :])[0] if r.size > 1 else np.zeros(0)
     return ThrustCurves(speed=v, thrust=thrust, in_range=v[None, :] * r[:, None] <= setup.engine.rev_limit,
                         resistance=resistance, traction_limit=float(traction),

@@ -35,7 +35,8 @@ from .setup import RPM, Engine, Setup
 
 __all__ = ["AccelerationOptions", "AccelerationRun", "Metrics", "LIMITS", "VARIANTS",
            "engine_power", "simulate_published", "simulate_corrected",
-           "simulate_corrected_batch", "simulate", "compute_metrics", "wheelie_threshold"]
+           "simulate_corrected_batch", "simulate", "compute_metrics", "traction_threshold",
+           "wheelie_threshold"]
 
 VARIANTS = ("published", "corrected")
 
@@ -94,6 +95,20 @@ def wheelie_threshold(setup: Setup, *, consistent_loads: bool = True) -> float:
     v = setup.vehicle
     f = v.rolling_coefficient if consistent_loads else _TABLE4_ROLLING
     return v.mass * v.gravity * (v.cg_from_rear + f * v.cg_height) / v.cg_height
+
+
+def traction_threshold(setup: Setup, friction_coefficient: float, *, consistent_loads: bool = True) -> float:
+    """Largest thrust the rear tyre transmits, S = mu N_r with N_r from the load balance. [N]
+
+    N_r = m g (p - b - f h)/p + S h/p, so S <= mu m g (p - b - f h)/p / (1 - mu h/p); infinite
+    when mu h/p >= 1 (the front wheel lifts before the rear tyre slips).
+    """
+    v = setup.vehicle
+    f = v.rolling_coefficient if consistent_loads else _TABLE4_ROLLING
+    p, b, h, mu = v.wheelbase, v.cg_from_rear, v.cg_height, friction_coefficient
+    if mu * h / p >= 1.0:
+        return math.inf
+    return mu * v.mass * v.gravity * (p - b - f * h) / p / (1.0 - mu * h / p)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -354,13 +369,11 @@ def _forces(setup: Setup, opts: AccelerationOptions, speed, ratio, launching):
         thrust = np.where(slipping, power / w_engine * ratio, power / np.maximum(speed, 1e-300))
     code = np.where(slipping, LIMITS.index("clutch"), LIMITS.index("power"))
     s = thrust
-    f_load = v.rolling_coefficient if opts.consistent_loads else _TABLE4_ROLLING
     if opts.traction_limit:
-        p, b, h, mg, mu = v.wheelbase, v.cg_from_rear, v.cg_height, v.mass * v.gravity, opts.friction_coefficient
-        if mu * h / p < 1.0:
-            s_traction = mu * mg * (p - b - f_load * h) / p / (1.0 - mu * h / p)
-            code = np.where(s > s_traction, LIMITS.index("traction"), code)
-            s = np.minimum(s, s_traction)
+        s_traction = traction_threshold(setup, opts.friction_coefficient,
+                                        consistent_loads=opts.consistent_loads)
+        code = np.where(s > s_traction, LIMITS.index("traction"), code)
+        s = np.minimum(s, s_traction)
     if opts.wheelie_limit:
         s_wheelie = wheelie_threshold(setup, consistent_loads=opts.consistent_loads)
         code = np.where(s > s_wheelie, LIMITS.index("wheelie"), code)

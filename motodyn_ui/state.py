@@ -57,8 +57,6 @@ def put(which: str, setup: Setup, *, from_widget: bool = False) -> None:
     st.session_state[_key(which)] = setup
     if not from_widget:
         st.session_state[f"rev_{which}"] += 1
-    # Pages run as fragments, so the entry point's own sync may not run: keep the link current here.
-    sync_query_params()
 
 
 def edit_target() -> str:
@@ -155,16 +153,13 @@ def decode_setup(code: str) -> Setup:
     """Inverse of :func:`encode_setup`; raises ValidationError for anything else."""
     if not isinstance(code, str) or len(code) > 20_000:
         raise ValidationError("the setup in the link is too long")
+    d = zlib.decompressobj()
     try:
-        raw = base64.urlsafe_b64decode(code + "=" * (-len(code) % 4))
-        d = zlib.decompressobj()
-        text = d.decompress(raw, 64 * 1024)
-        if d.unconsumed_tail:
-            raise ValidationError("the setup in the link is too large")
-    except (binascii.Error, ValueError, zlib.error) as exc:
-        if isinstance(exc, ValidationError):
-            raise
+        text = d.decompress(base64.urlsafe_b64decode(code + "=" * (-len(code) % 4)), 64 * 1024)
+    except (binascii.Error, ValueError, zlib.error):
         raise ValidationError("the setup in the link is damaged") from None
+    if d.unconsumed_tail:
+        raise ValidationError("the setup in the link is too large")
     return setup_from_json(text)
 
 

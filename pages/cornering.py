@@ -52,43 +52,33 @@ for lab, res in results.items():
     page.csv_download(f"Download sweep {lab} (CSV)", turning_columns(res), what="cornering", variant=variant,
                       setup_name=state.get(lab).name, key=f"turn_csv_{lab}")
 
+st.subheader("Roll sweep")
+r1, r2 = st.columns([1, 3])
+rolls = r1.multiselect("Roll angles (deg)", [10, 15, 20, 25, 30, 35, 40, 45, 50, 55],
+                       key=k("turn_family", [20, 30, 40, 50]))
+quantity = r1.selectbox("Quantity", ["torque", "speed", "radius", "front_load", "front_lateral", "thrust"],
+                        key=k("turn_family_q", "torque"))
+if rolls:
+    fam = cached.turning(state.get("A"), variant, tuple(np.radians(sorted(rolls))), steers)
+    page.chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig",
+               where=r2)
 
-def roll_sweep() -> None:
-    """A family of curves against steer for several roll angles (setup A)."""
-    st.subheader("Roll sweep")
-    r1, r2 = st.columns([1, 3])
-    rolls = r1.multiselect("Roll angles (deg)", [10, 15, 20, 25, 30, 35, 40, 45, 50, 55],
-                           key=k("turn_family", [20, 30, 40, 50]))
-    quantity = r1.selectbox("Quantity", ["torque", "speed", "radius", "front_load", "front_lateral", "thrust"],
-                            key=k("turn_family_q", "torque"))
-    if rolls:
-        fam = cached.turning(state.get("A"), st.session_state["turn_variant"], tuple(np.radians(sorted(rolls))),
-                             steers)
-        page.chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig",
-                   where=r2)
-
-
-def roll_angles() -> None:
-    """Roll angle with tyre width and riding style (2.3.1-2.3.2)."""
-    st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
-    s = state.get("A")
-    h = s.cornering.rear_cg_height
-    q1, q2 = st.columns(2)
-    ideal = np.radians(np.linspace(0, 55, 56))
-    curves = {f"{w} mm tyre, h = {h:.3f} m": roll_angle(ideal, cg_height=h, section_radius=w / 2000)
-              for w in (120, 160, 180, 200)}
-    curves[f"supermotard: 180 mm, h = {h + 0.15:.3f} m"] = roll_angle(ideal, cg_height=h + 0.15,
-                                                                      section_radius=0.09)
-    page.chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig", where=q1)
-    with q2:
-        ideal_one = st.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
-        rider = st.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
-        shift = st.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
-        styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
-        rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
-                                        cg_offset=combined_cg_offset(s.cornering.rear_mass, rider, y))
-                       for name, y in styles.items()}
-        page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
-
-roll_sweep()
-roll_angles()
+st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
+s = state.get("A")
+h = s.cornering.rear_cg_height
+q1, q2 = st.columns(2)
+ideal = np.radians(np.linspace(0, 55, 56))
+curves = {f"{w} mm tyre, h = {h:.3f} m": roll_angle(ideal, cg_height=h, section_radius=w / 2000)
+          for w in (120, 160, 180, 200)}
+curves[f"supermotard: 180 mm, h = {h + 0.15:.3f} m"] = roll_angle(ideal, cg_height=h + 0.15,
+                                                                  section_radius=0.09)
+page.chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig", where=q1)
+with q2:
+    ideal_one = st.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
+    rider = st.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
+    shift = st.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
+    styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
+    rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
+                                    cg_offset=combined_cg_offset(s.cornering.rear_mass, rider, y))
+                   for name, y in styles.items()}
+    page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")

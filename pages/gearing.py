@@ -48,28 +48,23 @@ st.subheader(f"Sprocket changes from {state.get('A').transmission.front_sprocket
 fd, rd = np.arange(-2, 3), np.arange(-4, 5)
 ch = sprocket_change(state.get("A"), fd[:, None], rd[None, :])
 st.table(pd.DataFrame(ch.ratio_change * 100, index=[f"front {d:+d}" for d in fd],
-                          columns=[f"rear {d:+d}" for d in rd]).style.format("{:+.1f} %"))
+                      columns=[f"rear {d:+d}" for d in rd]).style.format("{:+.1f} %"))
 st.caption("Change of the overall ratio; speed at a given rpm (and rev-limited top speed per gear) changes by "
            "1/(1 + x) - 1.")
 
-
-def sprocket_grid_section() -> None:
-    """Front x rear sprocket grid of setup A, scored by full corrected runs."""
-    st.subheader("Sprocket grid")
-    g1, g2, g3 = st.columns(3)
-    fr = g1.slider("Front sprockets", 12, 18, key=state.kept("grid_front", (13, 17)))
-    rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
-    metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
-                      format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
-    grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
-        state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options),
-        "Cannot score this grid")
-    page.chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
-    flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
-            "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),
-            "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() * 3.6,
-            "top_speed_gear": grid["top_speed_gear"].ravel(), "rev_limited": grid["rev_limited"].ravel()}
-    page.csv_download("Download sprocket grid (CSV)", flat, what="sprocket-grid", variant="corrected",
-                      setup_name=state.get("A").name, key="gear_grid_csv")
-
-sprocket_grid_section()
+st.subheader("Sprocket grid")
+g1, g2, g3 = st.columns(3)
+fr = g1.slider("Front sprockets", 12, 18, key=state.kept("grid_front", (13, 17)))
+rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
+metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
+                  format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
+grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
+    state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options),
+    "Cannot score this grid")
+page.chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
+flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
+        "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),
+        "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() * 3.6,
+        "top_speed_gear": grid["top_speed_gear"].ravel(), "rev_limited": grid["rev_limited"].ravel()}
+page.csv_download("Download sprocket grid (CSV)", flat, what="sprocket-grid", variant="corrected",
+                  setup_name=state.get("A").name, key="gear_grid_csv")

@@ -71,11 +71,6 @@ def _decode(v):
     return v
 
 
-def charts(at) -> list[dict]:
-    """Every Plotly chart of the page as a decoded figure dict."""
-    return [_decode(json.loads(el.proto.spec)) for el in at.get("plotly_chart")]
-
-
 def chart(at, key: str) -> dict:
     els = [el for el in at.get("plotly_chart") if el.proto.id.endswith(key)]
     assert els, f"no chart {key}"

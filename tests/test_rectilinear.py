@@ -11,7 +11,7 @@ import hypothesis.strategies as hst
 from motodyn_core import RPM, ValidationError, ducati_848
 from motodyn_core.rectilinear import (LIMITS, AccelerationOptions, compute_metrics, engine_power,
                                       simulate, simulate_corrected, simulate_corrected_batch,
-                                      simulate_published, wheelie_threshold)
+                                      simulate_published, traction_threshold, wheelie_threshold)
 
 SETUP = ducati_848()
 MG = 260 * 9.8
@@ -52,6 +52,14 @@ def test_wheelie_threshold_table_4():
     # S > m g (b + 0.01 h) / h with Table 5's numbers.
     assert wheelie_threshold(SETUP, consistent_loads=False) == pytest.approx(MG * (0.48 + 0.00461) / 0.461)
     assert wheelie_threshold(SETUP, consistent_loads=False) == pytest.approx(2678.5, abs=0.1)
+
+
+def test_traction_threshold_by_hand():
+    # S = mu N_r, N_r = m g (p - b - f h)/p + S h/p with Table 5's numbers and f = 0.02.
+    n_r0 = MG * (1.414 - 0.480 - 0.02 * 0.461) / 1.414
+    assert traction_threshold(SETUP, 1.2) == pytest.approx(1.2 * n_r0 / (1 - 1.2 * 0.461 / 1.414))
+    assert traction_threshold(SETUP, 1.2) == pytest.approx(3284.9, abs=0.1)
+    assert traction_threshold(SETUP, 1.414 / 0.461) == math.inf
 
 
 def test_outputs_finite_from_the_singular_start(pub):
