@@ -31,6 +31,8 @@ LIMIT_COLOURS = {"power": "#2ca02c", "clutch": "#9467bd", "traction": "#ff7f0e",
                  "rev_limiter": "#8c564b", "shifting": "#7f7f7f", "drag_equilibrium": "#17becf"}
 _BASE = dict(margin=dict(l=50, r=20, t=60, b=100),
              legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"), hovermode="x unified")
+#: For figures with a trace per gear: a column of legend entries beside the plot, not under it.
+_SIDE_LEGEND = dict(orientation="v", x=1.02, y=1, yanchor="top")
 
 
 def decimate_index(y, max_points: int = MAX_POINTS) -> np.ndarray:
@@ -234,7 +236,8 @@ def speed_per_gear_figure(tables: dict, rev_limit_rpm: float) -> go.Figure:
                  legendgroup=label, line=dict(color=COLOURS.get(label), dash=None if k == 0 else "dash"))
             for k, (label, table) in enumerate(tables.items())
             for g, v10k in zip(table.gear, table.speed_at_10000_rpm)]
-    lay = _layout("Road speed per gear", 420, hovermode="closest",
+    lay = _layout("Road speed per gear", 420, hovermode="closest", legend=_SIDE_LEGEND,
+                  margin=dict(l=50, r=20, t=60, b=50),
                   xaxis=dict(title=dict(text="engine speed (rpm)")), yaxis=dict(title=dict(text="speed (km/h)")))
     return _figure(data, lay)
 
@@ -257,6 +260,7 @@ def thrust_figure(curves: dict) -> go.Figure:
         shapes += [dict(type="line", xref="x", yref="y domain", x0=vs * KMH, x1=vs * KMH, y0=0, y1=1,
                         line=dict(color="#999", width=1, dash="dot")) for vs in c.shift_speed]
     lay = _layout("Thrust per gear (dotted verticals: best shift points)", 460, hovermode="closest",
+                  legend=_SIDE_LEGEND, margin=dict(l=50, r=20, t=60, b=50),
                   shapes=shapes, xaxis=dict(title=dict(text="speed (km/h)")),
                   yaxis=dict(title=dict(text="thrust at the rear wheel (N)"), range=[0, 4000]))
     return _figure(data, lay)
