@@ -12,8 +12,24 @@ from motodyn_core.tables import to_csv
 from . import state
 
 
+def _through_entry_point() -> None:
+    """Rerun through app.py when Streamlit served this page file on its own.
+
+    Until some session has run app.py's ``st.navigation`` in this server process, Streamlit
+    (1.68) serves a URL such as ``/gearing`` the old multipage way, from the ``pages/`` folder,
+    without the entry point: no sidebar, no wide layout. ``st.navigation`` clears that
+    process-wide flag; clearing it here and rerunning lets the same URL reach app.py.
+    """
+    from streamlit.runtime.pages_manager import PagesManager
+
+    if PagesManager.uses_pages_directory:
+        PagesManager.uses_pages_directory = False
+        st.rerun()
+
+
 def header(title: str, caption: str = "") -> None:
     """Page title, session state, and any queued error."""
+    _through_entry_point()
     state.init()
     st.title(title)
     if caption:

@@ -99,3 +99,19 @@ def test_link_reproduces_a_setup(page):
     settle(pg)
     assert "Linked 848" in pg.content()
     assert pg.locator(ERRORS).count() == 0
+
+
+def test_deep_link_to_a_fresh_server_goes_through_the_entry_point(browser):
+    # The first request a new server gets is a page URL (a shared link after a restart):
+    # it must still get app.py's navigation and sidebar, not the page file alone.
+    _, b = browser
+    with streamlit_server() as (url, _):
+        ctx = b.new_context(viewport={"width": 1500, "height": 1100})
+        pg = ctx.new_page()
+        pg.goto(f"{url}/gearing")
+        pg.get_by_text("Sliders edit setup").wait_for(timeout=60000)
+        settle(pg)
+        assert pg.locator("h1").first.inner_text() == "Gearing"
+        assert "Tyre calculator" in pg.locator('[data-testid="stSidebarNav"]').inner_text()
+        assert pg.locator(ERRORS).count() == 0
+        ctx.close()
