@@ -39,7 +39,7 @@ st.subheader("Per gear")
 for lab, t in tables.items():
     cols = gearing_columns(t)
     st.caption(f"Setup {lab}: {setups[lab].name}")
-    st.table(pd.DataFrame(cols).set_index("gear").style.format(precision=2))
+    st.table(pd.DataFrame(cols).style.format(precision=2).hide(axis="index"))
     page.csv_download(f"Download gear table {lab} (CSV)", cols, what="gearing", variant="corrected",
                       setup_name=setups[lab].name, key=f"gear_csv_{lab}")
 

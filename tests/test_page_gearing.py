@@ -16,7 +16,7 @@ def test_defaults_render_all_parts():
     no_exception(at)
     for key in ("gear_speed_fig", "gear_thrust_fig", "gear_heatmap"):
         assert chart(at, key)["data"]
-    table = at.table[0].value
+    table = at.table[0].value.set_index("gear")
     assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(259.84, abs=0.01)
     change = at.table[1].value
     assert change.loc["front -1", "rear +0"] == pytest.approx(100 * (15 / 14 - 1))
@@ -41,7 +41,7 @@ def test_rear_sprocket_slider_changes_speeds():
     no_exception(at)
     s = ducati_848()
     s44 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, rear_sprocket=44))
-    table = at.table[0].value
+    table = at.table[0].value.set_index("gear")
     assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(
         gearing_table(s44).speed_at_10000_rpm[5] * 3.6, abs=0.01)
     six = trace(chart(at, "gear_speed_fig"), "A gear 6")
