@@ -8,30 +8,22 @@ import sys
 import time
 import urllib.request
 
-from tests.browser import ARGS, MARK_JS, REDRAWN_JS, free_port, require_chromium, settle, streamlit_server
+from tests.browser import ARGS, LAST_REDRAW_JS, MARK_JS, REDRAWN_JS, free_port, require_chromium, settle, streamlit_server
 
-# Arms a MutationObserver on the main area and stamps the time just before the key press. It keeps
-# the time of the last change inside a chart (or, on the baseline page, inside its text): the moment
-# the last chart (the text) finished re-rendering.
-ARM_JS = """(selector) => {
+# Baseline page: stamps the time just before the key press and keeps the time of the last DOM change
+# in its text, the moment the text finished re-rendering.
+ARM_JS = """() => {
   const root = document.querySelector('[data-testid="stMain"]') || document.body;
   window.__last = 0; window.__t0 = performance.now();
   if (window.__obs) window.__obs.disconnect();
   window.__obs = new MutationObserver((records) => {
-    const hit = (n) => n && n.nodeType === 1 && (n.matches(selector) || n.closest(selector)
-                                                  || n.querySelector(selector));
-    for (const r of records) {
-      const el = r.target.nodeType === 1 ? r.target : r.target.parentElement;
-      if ((el && el.closest(selector)) || Array.from(r.addedNodes).some(hit)) {
-        window.__last = performance.now(); return;
-      }
-    }
+    if (records.some(r => (r.target.nodeType === 1 ? r.target : r.target.parentElement)
+                           ?.closest('[data-testid="stMarkdown"]'))) window.__last = performance.now();
   });
   window.__obs.observe(root, {subtree: true, childList: true, attributes: true, characterData: true});
 }"""
-CHART = '[data-testid="stPlotlyChart"]'
-TEXT = '[data-testid="stMarkdown"]'
 READ_JS = "() => { window.__obs.disconnect(); return window.__last - window.__t0; }"
+T0_JS = "() => { window.__t0 = performance.now(); }"
 
 #: (page path, slider label, charts on the page) measured against the baseline.
 PAGES = [("acceleration", "Front sprocket (A)", 1), ("gearing", "Rear sprocket (A)", 3),
@@ -39,19 +31,26 @@ PAGES = [("acceleration", "Front sprocket (A)", 1), ("gearing", "Rear sprocket (
 
 
 def _measure(page, label: str, presses: int, charts: bool) -> float:
+    """Median seconds from a key press on the slider to the end of the last redraw.
+
+    On chart pages the end is the latest ``data-rendered-at`` stamp among the charts
+    redrawn by the press (motodyn_ui.plot stamps it when ``Plotly.react`` has finished),
+    read once the page has been quiet for half a second.
+    """
     sl = page.locator(f'input[type="range"][aria-label="{label}"]').first
     out = []
     for i in range(presses):
-        page.evaluate(MARK_JS)
         sl.focus()
-        page.evaluate(ARM_JS, CHART if charts else TEXT)
-        sl.press("ArrowLeft" if i % 2 == 0 else "ArrowRight")
         if charts:
-            page.wait_for_function(REDRAWN_JS, timeout=60000)
+            page.evaluate(MARK_JS)
+            page.evaluate(T0_JS)
         else:
-            page.wait_for_function("() => window.__last > 0", timeout=60000)
+            page.evaluate(ARM_JS)
+        sl.press("ArrowLeft" if i % 2 == 0 else "ArrowRight")
+        page.wait_for_function(REDRAWN_JS if charts else "() => window.__last > 0", timeout=60000)
         settle(page, quiet_ms=500)
-        out.append(page.evaluate(READ_JS) / 1000)
+        end = page.evaluate(LAST_REDRAW_JS) - page.evaluate("() => window.__t0") if charts else page.evaluate(READ_JS)
+        out.append(end / 1000)
     return statistics.median(out)
 
 

@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import re
 
+import numpy as np
 import pandas as pd
 import streamlit as st
 
 from motodyn_core.tables import to_csv
 
-from . import state
+from . import plot, state
 
 
 def _through_entry_point() -> None:
@@ -70,6 +71,21 @@ def compare_table(records: dict, labels: dict | None = None) -> pd.DataFrame:
     return df.apply(lambda col: col.map(_fmt))
 
 
+def formatted(columns: dict, fmt: str) -> pd.DataFrame:
+    """Columns as a table of text, numbers formatted by ``fmt`` (show it with ``hide_index=True``).
+
+    Text cells cost the browser and the server less than a pandas Styler, which
+    Streamlit turns into per-cell display values on every rerun.
+    """
+    def cell(x):
+        if isinstance(x, (bool, np.bool_)):
+            return "yes" if x else "no"
+        if isinstance(x, (int, np.integer)):
+            return str(x)
+        return fmt.format(x)
+    return pd.DataFrame({k: [cell(x) for x in v] for k, v in columns.items()})
+
+
 def _fmt(x) -> str:
     if x is None:
         return "not reached"
@@ -109,5 +125,9 @@ def compute_or_last(key: str, compute, what: str):
 
 
 def chart(fig, *, key: str, where=None) -> None:
-    """Draw a figure as built, without Streamlit's theme (which costs a third of a chart's redraw)."""
-    (where or st).plotly_chart(fig, key=key, theme=None)
+    """Draw a figure as built, updated in place on later reruns (see :mod:`motodyn_ui.plot`)."""
+    if where is None:
+        plot.chart(fig, key=key)
+    else:
+        with where:
+            plot.chart(fig, key=key)

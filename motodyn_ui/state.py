@@ -141,6 +141,18 @@ def kept(key: str, default: Any) -> str:
     return key
 
 
+def remembered(key: str, default: Any) -> Any:
+    """The kept value of a widget that is not drawn in this run (see :func:`kept`).
+
+    It is written back to the session, so that the widget starts from it when drawn
+    again: otherwise Streamlit would bring back the value first given to the key.
+    """
+    store = st.session_state.setdefault(_KEPT, {})
+    value = store.setdefault(key, default)
+    st.session_state[key] = value
+    return value
+
+
 # ---------------------------------------------------------------- links
 
 def encode_setup(setup: Setup) -> str:

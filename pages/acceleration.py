@@ -38,21 +38,33 @@ with c4:
     state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
                 min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
 
-with st.expander("Launch and shift options (corrected model)", expanded=False):
-    o1, o2, o3 = st.columns(3)
-    clutch = o1.checkbox("Clutch-slip launch", key=k("acc_clutch", True))
-    launch = o1.slider("Launch rpm", 3000, 10500, step=100, key=k("acc_launch", 8000), disabled=not clutch)
-    shifting = o2.checkbox("Shift up through the gears", key=k("acc_shift", True))
-    best = o2.checkbox("Shift at the best-thrust point", key=k("acc_best", True), disabled=not shifting)
-    shift_rpm = o2.slider("Shift rpm", 6000, 11000, step=100, key=k("acc_shift_rpm", 10500),
-                          disabled=not shifting or best)
-    shift_time = o2.slider("Shift time, s", 0.0, 0.5, step=0.01, key=k("acc_shift_time", 0.1))
-    traction = o3.checkbox("Traction limit", key=k("acc_traction", True))
-    mu = o3.slider("Friction coefficient μ", 0.3, 1.6, step=0.05, key=k("acc_mu", 1.2), disabled=not traction)
-    wheelie = o3.checkbox("Rider keeps the front wheel down", key=k("acc_wheelie", True))
-    rev = o1.checkbox("Rev limiter", key=k("acc_rev", True))
-    losses = o1.checkbox("Driveline losses", key=k("acc_losses", True))
-    consistent = o3.checkbox("Loads consistent with f_w", key=k("acc_consistent", True))
+# Drawn on demand: a dozen hidden widgets would still be redrawn on every slider move.
+shown = st.toggle("Launch and shift options (corrected model)", key=k("acc_options", False))
+o1, o2, o3 = st.columns(3) if shown else (None, None, None)
+
+
+def option(where, widget, label: str, key: str, default, **kwargs):
+    """The option's value, from its widget in ``where`` when the options are shown, else as kept."""
+    if not shown:
+        return state.remembered(key, default)
+    return getattr(where, widget)(label, key=k(key, default), **kwargs)
+
+
+clutch = option(o1, "checkbox", "Clutch-slip launch", "acc_clutch", True)
+launch = option(o1, "slider", "Launch rpm", "acc_launch", 8000, min_value=3000, max_value=10500, step=100,
+                disabled=not clutch)
+rev = option(o1, "checkbox", "Rev limiter", "acc_rev", True)
+losses = option(o1, "checkbox", "Driveline losses", "acc_losses", True)
+shifting = option(o2, "checkbox", "Shift up through the gears", "acc_shift", True)
+best = option(o2, "checkbox", "Shift at the best-thrust point", "acc_best", True, disabled=not shifting)
+shift_rpm = option(o2, "slider", "Shift rpm", "acc_shift_rpm", 10500, min_value=6000, max_value=11000, step=100,
+                   disabled=not shifting or best)
+shift_time = option(o2, "slider", "Shift time, s", "acc_shift_time", 0.1, min_value=0.0, max_value=0.5, step=0.01)
+traction = option(o3, "checkbox", "Traction limit", "acc_traction", True)
+mu = option(o3, "slider", "Friction coefficient μ", "acc_mu", 1.2, min_value=0.3, max_value=1.6, step=0.05,
+            disabled=not traction)
+wheelie = option(o3, "checkbox", "Rider keeps the front wheel down", "acc_wheelie", True)
+consistent = option(o3, "checkbox", "Loads consistent with f_w", "acc_consistent", True)
 
 
 def run_all():

@@ -1,5 +1,7 @@
 """Gearing: speed and thrust per gear, sprocket changes, a front x rear sprocket grid."""
 
+import dataclasses
+
 import numpy as np
 import pandas as pd
 import streamlit as st
@@ -39,7 +41,7 @@ st.subheader("Per gear")
 for lab, t in tables.items():
     cols = gearing_columns(t)
     st.caption(f"Setup {lab}: {setups[lab].name}")
-    st.table(pd.DataFrame(cols).style.format(precision=2).hide(axis="index"))
+    st.table(page.formatted(cols, "{:.2f}"), hide_index=True)
     page.csv_download(f"Download gear table {lab} (CSV)", cols, what="gearing", variant="corrected",
                       setup_name=setups[lab].name, key=f"gear_csv_{lab}")
 
@@ -47,8 +49,8 @@ st.subheader(f"Sprocket changes from {state.get('A').transmission.front_sprocket
              f"{state.get('A').transmission.rear_sprocket} (setup A)")
 fd, rd = np.arange(-2, 3), np.arange(-4, 5)
 ch = sprocket_change(state.get("A"), fd[:, None], rd[None, :])
-st.table(pd.DataFrame(ch.ratio_change * 100, index=[f"front {d:+d}" for d in fd],
-                      columns=[f"rear {d:+d}" for d in rd]).style.format("{:+.1f} %"))
+st.table(pd.DataFrame([[f"{x:+.1f} %" for x in row] for row in ch.ratio_change * 100],
+                      index=[f"front {d:+d}" for d in fd], columns=[f"rear {d:+d}" for d in rd]))
 st.caption("Change of the overall ratio; speed at a given rpm (and rev-limited top speed per gear) changes by "
            "1/(1 + x) - 1.")
 
@@ -58,9 +60,13 @@ fr = g1.slider("Front sprockets", 12, 18, key=state.kept("grid_front", (13, 17))
 rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
 metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
                   format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
+# The grid replaces the sprockets, so setup A enters with the grid's first pair: moving a sprocket
+# slider then finds the grid already scored.
+base = state.get("A")
+base = dataclasses.replace(base, transmission=dataclasses.replace(base.transmission, front_sprocket=fr[0],
+                                                                  rear_sprocket=rr[0]))
 grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
-    state.get("A"), tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options),
-    "Cannot score this grid")
+    base, tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options), "Cannot score this grid")
 page.chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
 flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
         "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),

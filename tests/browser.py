@@ -37,11 +37,15 @@ QUIET_JS = """([quiet, timeout]) => new Promise((resolve, reject) => {
 })"""
 
 
-# Marks every chart now on the page, so that its replacement by a rerun can be seen.
-MARK_JS = "() => document.querySelectorAll('.js-plotly-plot').forEach(g => { g.__motodynOld = true; })"
-# True once a chart has been redrawn: a rerun replaces the element of every chart whose figure changed.
-REDRAWN_JS = """() => Array.from(document.querySelectorAll('.js-plotly-plot'))
-  .some(g => !g.__motodynOld && g._fullLayout)"""
+# Notes how often each chart has been drawn (motodyn_ui.plot counts its redraws in data-renders).
+MARK_JS = "() => document.querySelectorAll('.motodyn-chart').forEach(g => { g.__motodynSeen = Number(g.dataset.renders); })"
+# True once a chart was redrawn since MARK_JS, or a new one was drawn.
+REDRAWN_JS = """() => Array.from(document.querySelectorAll('.motodyn-chart'))
+  .some(g => Number(g.dataset.renders) > (g.__motodynSeen === undefined ? 0 : g.__motodynSeen))"""
+# performance.now() of the latest redraw since MARK_JS, 0 if none.
+LAST_REDRAW_JS = """() => Math.max(0, ...Array.from(document.querySelectorAll('.motodyn-chart'))
+  .filter(g => Number(g.dataset.renders) > (g.__motodynSeen === undefined ? 0 : g.__motodynSeen))
+  .map(g => Number(g.dataset.renderedAt)))"""
 
 
 def free_port() -> int:

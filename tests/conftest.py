@@ -72,9 +72,11 @@ def _decode(v):
 
 
 def chart(at, key: str) -> dict:
-    els = [el for el in at.get("plotly_chart") if el.proto.id.endswith(key)]
+    """The figure a page sent to the browser under ``key`` (see motodyn_ui.plot), arrays decoded."""
+    els = [el for el in at.get("bidi_component") if el.proto.component_name == "motodyn.plotly"
+           and el.proto.id.endswith(key)]
     assert els, f"no chart {key}"
-    return _decode(json.loads(els[0].proto.spec))
+    return _decode(json.loads(json.loads(els[0].proto.json)))
 
 
 def trace(fig: dict, name_part: str, n: int = 0) -> dict:

@@ -58,6 +58,21 @@ def test_slider_press_rerenders_chart(page, path, label, charts):
     assert pg.locator(ERRORS).count() == 0
 
 
+def test_chart_is_redrawn_in_place_and_freed_when_replaced(page):
+    url, pg = page
+    open_page(pg, url, "acceleration", 1)
+    pg.evaluate("() => { document.querySelector('.motodyn-chart').__tag = 'fig20'; }")
+    press_and_wait(pg, slider(pg, "Front sprocket (A)"), "ArrowLeft")
+    same = pg.evaluate("""() => { const g = document.querySelector('.motodyn-chart');
+                                  return [g.__tag, Number(g.dataset.renders)]; }""")
+    assert same == ["fig20", 2]        # the same div, drawn twice: updated, not remounted
+    pg.evaluate("() => { window.__fig20 = document.querySelector('.motodyn-chart'); }")
+    pg.get_by_text("Figure 21: the same run in two gears").click()
+    pg.wait_for_function("() => !window.__fig20.isConnected && !window.__fig20._fullLayout", timeout=30000)
+    settle(pg)
+    assert pg.locator(".js-plotly-plot").count() == 1 and pg.locator(ERRORS).count() == 0
+
+
 def test_csv_download(page):
     url, pg = page
     open_page(pg, url, "acceleration", 1)

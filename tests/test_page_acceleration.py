@@ -109,15 +109,30 @@ def test_overlay_b_and_metrics_difference():
     assert download(at, "acc_csv_B") != download(at, "acc_csv_A")
 
 
-def test_options_switch_the_model():
-    at = app(PAGE)
-    at.checkbox(key="acc_wheelie").uncheck().run()
-    at.checkbox(key="acc_traction").uncheck().run()
-    no_exception(at)
+def _front_load_and_names(at):
     fig = chart(at, "acc_fig20")
     front = [t for t in fig["data"] if t.get("xaxis") == "x5" and "Ducati" in t.get("name", "")][0]
-    assert np.min(front["y"]) < 0      # wheelie reported, not prevented
-    assert not any("traction" in t.get("name", "") for t in fig["data"])
+    return np.min(front["y"]), [t.get("name", "") for t in fig["data"]]
+
+
+@pytest.mark.parametrize("hide_again", [False, True])
+def test_options_switch_the_model(hide_again):
+    at = app(PAGE)
+    assert not at.checkbox     # the options are drawn only on demand
+    at.toggle(key="acc_options").set_value(True).run()
+    at.checkbox(key="acc_wheelie").uncheck().run()
+    at.checkbox(key="acc_traction").uncheck().run()
+    if hide_again:
+        at.toggle(key="acc_options").set_value(False).run()
+        assert not at.checkbox
+        at.slider(key="acc_mass.A").set_value(261.0).run()   # a rerun with the options hidden keeps them
+    no_exception(at)
+    lowest, names = _front_load_and_names(at)
+    assert lowest < 0      # wheelie reported, not prevented
+    assert not any("traction" in n for n in names)
+    if hide_again:
+        at.toggle(key="acc_options").set_value(True).run()
+        assert at.checkbox(key="acc_wheelie").value is False and at.checkbox(key="acc_clutch").value is True
 
 
 def test_invalid_combination_shows_error_and_keeps_last_result():
@@ -130,3 +145,17 @@ def test_invalid_combination_shows_error_and_keeps_last_result():
     no_exception(at)
     assert any("not below the rev limit" in e.value and "last valid result" in e.value for e in at.error)
     assert np.max(speed_trace(at)["y"]) == pytest.approx(good)
+
+
+def test_bad_setup_on_first_run_still_draws_the_widgets_that_fix_it():
+    at = app(PAGE)
+    s = at.session_state["setup_A"]
+    at.session_state["setup_A"] = dataclasses.replace(
+        s, engine=dataclasses.replace(s.engine, rev_limit=7000 * 2 * np.pi / 60))
+    at.session_state["_last_good"] = {}     # as in a new session opened on a link to this setup
+    at.run()
+    no_exception(at)
+    assert any("not below the rev limit" in e.value for e in at.error)
+    assert not at.get("bidi_component")            # nothing computed, so no chart
+    assert at.slider(key="acc_front.A").value == 15   # but every control is there
+    assert at.radio(key="acc_variant").value == "corrected"

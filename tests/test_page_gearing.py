@@ -16,10 +16,11 @@ def test_defaults_render_all_parts():
     no_exception(at)
     for key in ("gear_speed_fig", "gear_thrust_fig", "gear_heatmap"):
         assert chart(at, key)["data"]
-    table = at.table[0].value.set_index("gear")
-    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(259.84, abs=0.01)
+    table = at.table[0].value.set_index("gear")     # shown as text, two decimals
+    assert table.loc["6", "speed_kmh_at_10000_rpm"] == "259.84"
+    assert table.loc["6", "rev_limited"] in ("yes", "no")
     change = at.table[1].value
-    assert change.loc["front -1", "rear +0"] == pytest.approx(100 * (15 / 14 - 1))
+    assert change.loc["front -1", "rear +0"] == f"{100 * (15 / 14 - 1):+.1f} %"
     assert download(at, "gear_csv_A") == to_csv(gearing_columns(gearing_table(ducati_848())))
 
 
@@ -42,7 +43,23 @@ def test_rear_sprocket_slider_changes_speeds():
     s = ducati_848()
     s44 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, rear_sprocket=44))
     table = at.table[0].value.set_index("gear")
-    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(
-        gearing_table(s44).speed_at_10000_rpm[5] * 3.6, abs=0.01)
+    assert float(table.loc["6", "speed_kmh_at_10000_rpm"]) == pytest.approx(
+        gearing_table(s44).speed_at_10000_rpm[5] * 3.6, abs=0.005)
     six = trace(chart(at, "gear_speed_fig"), "A gear 6")
     assert np.max(six["y"]) == pytest.approx(gearing_table(s44).speed_at_rev_limit[5] * 3.6)
+
+
+def test_moving_a_sprocket_does_not_rescore_the_grid(monkeypatch):
+    from motodyn_ui import cached
+
+    calls = []
+    real = cached.sprocket_grid
+    monkeypatch.setattr(cached, "sprocket_grid", lambda *a, **kw: calls.append(1) or real(*a, **kw))
+    cached.grid.clear()
+    at = app("pages/gearing.py")
+    at.slider(key="gear_rear.A").set_value(44).run()
+    at.slider(key="gear_front.A").set_value(14).run()
+    assert len(calls) == 1          # the grid sweeps the sprockets itself
+    at.slider(key="gear_primary.A").set_value(1.9).run()
+    no_exception(at)
+    assert len(calls) == 2          # but depends on the rest of the setup
