@@ -4,8 +4,9 @@
 figure unmounts the chart and Plotly draws it from scratch (``purge`` and
 ``newPlot``, about ten thousand DOM changes for Figure 20). This component keeps
 its identity under a fixed key and hands each new figure to ``Plotly.react`` on
-the same div, which redraws only what changed. It lives in the page's own DOM
-(no iframe), so the chart is the same ``.js-plotly-plot`` div as before.
+the same div, which updates the chart's existing DOM instead of rebuilding it;
+an unchanged figure is not redrawn at all. It lives in the page's own DOM (no
+iframe), so the chart is the same ``.js-plotly-plot`` div as before.
 
 The Plotly bundle is the one the ``plotly`` package ships; Streamlit serves it
 through a components.v1 declaration of that package folder. The page loads it
