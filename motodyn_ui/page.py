@@ -77,22 +77,16 @@ def formatted(columns: dict, fmt: str) -> pd.DataFrame:
     Text cells cost the browser and the server less than a pandas Styler, which
     Streamlit turns into per-cell display values on every rerun.
     """
-    def cell(x):
-        if isinstance(x, (bool, np.bool_)):
-            return "yes" if x else "no"
-        if isinstance(x, (int, np.integer)):
-            return str(x)
-        return fmt.format(x)
-    return pd.DataFrame({k: [cell(x) for x in v] for k, v in columns.items()})
+    return pd.DataFrame({k: [_fmt(x, fmt) for x in v] for k, v in columns.items()})
 
 
-def _fmt(x) -> str:
+def _fmt(x, fmt: str = "{:.2f}") -> str:
     if x is None:
         return "not reached"
-    if isinstance(x, bool):
+    if isinstance(x, (bool, np.bool_)):
         return "yes" if x else "no"
-    if isinstance(x, float):
-        return f"{x:.2f}"
+    if isinstance(x, (float, np.floating)):
+        return fmt.format(x)
     return str(x).replace("_", " ")
 
 
