@@ -4,7 +4,10 @@ import streamlit as st
 
 from motodyn_ui import state
 
-st.set_page_config(page_title="motodyn", page_icon=":material/two_wheeler:", layout="wide")
+if "setup_A" not in st.session_state:
+    # Once per session: the browser keeps the page config across reruns, and each resend costs it a
+    # title, favicon and layout update on every slider move.
+    st.set_page_config(page_title="motodyn", page_icon=":material/two_wheeler:", layout="wide")
 state.init()
 
 pages = [

@@ -82,6 +82,10 @@ def _layout(title: str, height: int, grid: tuple | None = None, **extra) -> dict
     lay.update(copy.deepcopy(_BASE))
     lay.update(title=dict(text=title), height=height)
     lay.update(extra)
+    # The margins leave room for every tick label; Plotly's default check of each label against
+    # the div's edges measured every label on every redraw (a sixth of Figure 20's drawing).
+    for ax in [key for key in lay if key.startswith(("xaxis", "yaxis"))] or ["xaxis", "yaxis"]:
+        lay.setdefault(ax, {})["ticklabeloverflow"] = "allow"
     return lay
 
 

@@ -1,4 +1,12 @@
-"""Pieces every page uses: the header, metric tables, CSV downloads."""
+"""Pieces every page uses: the header, metric tables, CSV downloads.
+
+Charts first: Streamlit sends each element to the browser when the script reaches it, and
+the browser redraws elements in that order. A page with charts therefore lays out empty
+containers first, reads its controls' values (:func:`motodyn_ui.state.value`; a moved
+widget's value is in the session before the rerun), draws the charts, and only then the
+controls and tables into the containers above and beside them. A slider's move then
+reaches its chart without waiting for the page's other elements to be redrawn.
+"""
 
 from __future__ import annotations
 
@@ -101,7 +109,9 @@ def setups_in_view() -> dict:
 def compute_or_last(key: str, compute, what: str):
     """``compute()``, remembered under ``key``; on a ValidationError show why and return the last good result.
 
-    The page then keeps showing what it showed before the bad input, never a traceback.
+    The page then keeps showing what it showed before the bad input, never a traceback. With no
+    good result yet (a bad setup in a new session) the result is None: the page still draws the
+    controls that fix the input (``... or st.stop()`` where there are none to draw).
     """
     from motodyn_core import ValidationError
 
@@ -113,7 +123,7 @@ def compute_or_last(key: str, compute, what: str):
             st.error(f"{what}: {exc}. Showing the last valid result.")
             return store[key]
         st.error(f"{what}: {exc}")
-        st.stop()
+        return None
     store[key] = result
     return result
 

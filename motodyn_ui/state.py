@@ -141,6 +141,15 @@ def kept(key: str, default: Any) -> str:
     return key
 
 
+def value(key: str, default: Any) -> Any:
+    """The value of the kept widget ``key`` (see :func:`kept`), read before the widget is drawn.
+
+    A widget's new value is in the session before the script reruns, so a page can draw
+    its charts first and its controls after them (see :mod:`motodyn_ui.page`).
+    """
+    return st.session_state[kept(key, default)]
+
+
 def remembered(key: str, default: Any) -> Any:
     """The kept value of a widget that is not drawn in this run (see :func:`kept`).
 

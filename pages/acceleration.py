@@ -13,58 +13,27 @@ page.header("Acceleration", "Full throttle from rest on a flat road. *Corrected*
                             "and wheelie limits, rev limiter, shifts and driveline losses; *as published* is the "
                             "thesis's Simulink model in one gear.")
 which = state.edit_target()
-k = state.kept
+k, v = state.kept, state.value
 
-c1, c2, c3, c4 = st.columns(4)
-variant = c1.radio("Model", ["corrected", "published"], key=k("acc_variant", "corrected"),
-                   format_func={"corrected": "corrected", "published": "as published"}.get)
-gear = c1.slider("Gear (start gear when shifting)", 1, len(state.get(which).transmission.gears),
-                 key=k("acc_gear", 1 if variant == "corrected" else 4))
-with c2:
-    state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="acc_front",
-                to_ui=int, to_si=int, min_value=12, max_value=18)
-    state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="acc_rear",
-                to_ui=int, to_si=int, min_value=34, max_value=50)
-    state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="acc_primary",
-                min_value=1.5, max_value=2.2, step=0.01)
-with c3:
-    state.bound(st.slider, f"Mass with rider, kg ({which})", "vehicle.mass", key="acc_mass",
-                min_value=150.0, max_value=400.0, step=1.0)
-    state.bound(st.slider, f"Drag area C_D*A, m² ({which})", "vehicle.drag_area", key="acc_cda",
-                min_value=0.15, max_value=0.8, step=0.01)
-with c4:
-    state.bound(st.slider, f"CG height, m ({which})", "vehicle.cg_height", key="acc_cgh",
-                min_value=0.3, max_value=0.8, step=0.005, format="%.3f")
-    state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
-                min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
-
-# Drawn on demand: a dozen hidden widgets would still be redrawn on every slider move.
-shown = st.toggle("Launch and shift options (corrected model)", key=k("acc_options", False))
-o1, o2, o3 = st.columns(3) if shown else (None, None, None)
+# Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn below them.
+controls = st.container()
+left, right = st.columns([1, 3])
+variant = v("acc_variant", "corrected")
+gear = v("acc_gear", 1 if variant == "corrected" else 4)
+shown = v("acc_options", False)
 
 
-def option(where, widget, label: str, key: str, default, **kwargs):
-    """The option's value, from its widget in ``where`` when the options are shown, else as kept."""
-    if not shown:
-        return state.remembered(key, default)
-    return getattr(where, widget)(label, key=k(key, default), **kwargs)
+def option(key: str, default):
+    """A launch or shift option: its widget's value when the options are shown, else as kept."""
+    return v(key, default) if shown else state.remembered(key, default)
 
 
-clutch = option(o1, "checkbox", "Clutch-slip launch", "acc_clutch", True)
-launch = option(o1, "slider", "Launch rpm", "acc_launch", 8000, min_value=3000, max_value=10500, step=100,
-                disabled=not clutch)
-rev = option(o1, "checkbox", "Rev limiter", "acc_rev", True)
-losses = option(o1, "checkbox", "Driveline losses", "acc_losses", True)
-shifting = option(o2, "checkbox", "Shift up through the gears", "acc_shift", True)
-best = option(o2, "checkbox", "Shift at the best-thrust point", "acc_best", True, disabled=not shifting)
-shift_rpm = option(o2, "slider", "Shift rpm", "acc_shift_rpm", 10500, min_value=6000, max_value=11000, step=100,
-                   disabled=not shifting or best)
-shift_time = option(o2, "slider", "Shift time, s", "acc_shift_time", 0.1, min_value=0.0, max_value=0.5, step=0.01)
-traction = option(o3, "checkbox", "Traction limit", "acc_traction", True)
-mu = option(o3, "slider", "Friction coefficient μ", "acc_mu", 1.2, min_value=0.3, max_value=1.6, step=0.05,
-            disabled=not traction)
-wheelie = option(o3, "checkbox", "Rider keeps the front wheel down", "acc_wheelie", True)
-consistent = option(o3, "checkbox", "Loads consistent with f_w", "acc_consistent", True)
+clutch, launch = option("acc_clutch", True), option("acc_launch", 8000)
+rev, losses = option("acc_rev", True), option("acc_losses", True)
+shifting, best = option("acc_shift", True), option("acc_best", True)
+shift_rpm, shift_time = option("acc_shift_rpm", 10500), option("acc_shift_time", 0.1)
+traction, mu = option("acc_traction", True), option("acc_mu", 1.2)
+wheelie, consistent = option("acc_wheelie", True), option("acc_consistent", True)
 
 
 def run_all():
@@ -76,32 +45,83 @@ def run_all():
     setups = page.setups_in_view()
     return options, setups, {lab: cached.acceleration(s, variant, gear, options) for lab, s in setups.items()}
 
-options, setups, results = page.compute_or_last("acceleration", run_all, "Cannot run this setup")
-runs = {lab: r for lab, (r, _) in results.items()}
-labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear", "top_speed_rpm": "rpm at top speed",
-          "top_speed_limit": "top speed limited by", "max_speed_kmh": "max speed in run (km/h)",
-          "time_0_100_s": "0-100 km/h (s)", "time_0_200_s": "0-200 km/h (s)", "eighth_mile_s": "1/8 mile (s)",
-          "eighth_mile_trap_kmh": "1/8 mile trap (km/h)", "quarter_mile_s": "1/4 mile (s)",
-          "quarter_mile_trap_kmh": "1/4 mile trap (km/h)", "wheelie_time_s": "front wheel up (s)"}
-left, right = st.columns([1, 3])
-with left:
-    st.subheader("Metrics")
-    st.table(page.compare_table({lab: metrics_record(m) for lab, (_, m) in results.items()}, labels))
-    for lab, run in runs.items():
-        page.csv_download(f"Download run {lab} (CSV)", lambda run=run: acceleration_columns(run),
-                          what="acceleration", variant=run.variant, setup_name=run.setup_name, key=f"acc_csv_{lab}")
-with right:
-    # One chart at a time: the browser's drawing of each chart, not the physics, sets the latency.
-    view = st.radio("Chart", ["Figure 20: the six outputs", "Figure 21: the same run in two gears"],
-                    horizontal=True, key=k("acc_view", "Figure 20: the six outputs"), label_visibility="collapsed")
-    if view.startswith("Figure 20"):
-        page.chart(figures.acceleration_figure(runs), key="acc_fig20")
-    else:
-        gear2 = st.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key=k("acc_gear2", 2))
-        single = dataclasses.replace(options, shifting=False)
-        pair = page.compute_or_last("two_gears", lambda: {
-            f"{'' if lab == 'A' else 'B: '}gear {g}":
-                cached.acceleration(s, variant, g, dataclasses.replace(single, start_gear=g))[0]
-            for lab, s in setups.items() for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
-        page.chart(figures.two_gears_figure(pair), key="acc_fig21")
-        st.caption("Figure 21 runs each setup in each gear without shifting; setup B is dashed.")
+
+computed = page.compute_or_last("acceleration", run_all, "Cannot run this setup")
+VIEWS = ["Figure 20: the six outputs", "Figure 21: the same run in two gears"]
+if computed:
+    options, setups, results = computed
+    runs = {lab: r for lab, (r, _) in results.items()}
+    with right:
+        # One chart at a time: the browser's drawing of each chart, not the physics, sets the latency.
+        above = st.container()
+        view = v("acc_view", VIEWS[0])
+        if view == VIEWS[0]:
+            page.chart(figures.acceleration_figure(runs), key="acc_fig20")
+        else:
+            gear2 = v("acc_gear2", 2)
+            single = dataclasses.replace(options, shifting=False)
+            pair = page.compute_or_last("two_gears", lambda: {
+                f"{'' if lab == 'A' else 'B: '}gear {g}":
+                    cached.acceleration(s, variant, g, dataclasses.replace(single, start_gear=g))[0]
+                for lab, s in setups.items() for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
+            if pair:
+                page.chart(figures.two_gears_figure(pair), key="acc_fig21")
+            st.caption("Figure 21 runs each setup in each gear without shifting; setup B is dashed.")
+        above.radio("Chart", VIEWS, horizontal=True, key=k("acc_view", VIEWS[0]), label_visibility="collapsed")
+        if view != VIEWS[0]:
+            above.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key=k("acc_gear2", 2))
+
+with controls:
+    c1, c2, c3, c4 = st.columns(4)
+    c1.radio("Model", ["corrected", "published"], key=k("acc_variant", "corrected"),
+             format_func={"corrected": "corrected", "published": "as published"}.get)
+    c1.slider("Gear (start gear when shifting)", 1, len(state.get(which).transmission.gears),
+              key=k("acc_gear", 1 if variant == "corrected" else 4))
+    with c2:
+        state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="acc_front",
+                    to_ui=int, to_si=int, min_value=12, max_value=18)
+        state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="acc_rear",
+                    to_ui=int, to_si=int, min_value=34, max_value=50)
+        state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="acc_primary",
+                    min_value=1.5, max_value=2.2, step=0.01)
+    with c3:
+        state.bound(st.slider, f"Mass with rider, kg ({which})", "vehicle.mass", key="acc_mass",
+                    min_value=150.0, max_value=400.0, step=1.0)
+        state.bound(st.slider, f"Drag area C_D*A, m² ({which})", "vehicle.drag_area", key="acc_cda",
+                    min_value=0.15, max_value=0.8, step=0.01)
+    with c4:
+        state.bound(st.slider, f"CG height, m ({which})", "vehicle.cg_height", key="acc_cgh",
+                    min_value=0.3, max_value=0.8, step=0.005, format="%.3f")
+        state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
+                    min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
+    # Drawn on demand: a dozen hidden widgets would still be redrawn on every slider move.
+    st.toggle("Launch and shift options (corrected model)", key=k("acc_options", False))
+    if shown:
+        o1, o2, o3 = st.columns(3)
+        o1.checkbox("Clutch-slip launch", key=k("acc_clutch", True))
+        o1.slider("Launch rpm", 3000, 10500, step=100, key=k("acc_launch", 8000), disabled=not clutch)
+        o1.checkbox("Rev limiter", key=k("acc_rev", True))
+        o1.checkbox("Driveline losses", key=k("acc_losses", True))
+        o2.checkbox("Shift up through the gears", key=k("acc_shift", True))
+        o2.checkbox("Shift at the best-thrust point", key=k("acc_best", True), disabled=not shifting)
+        o2.slider("Shift rpm", 6000, 11000, step=100, key=k("acc_shift_rpm", 10500), disabled=not shifting or best)
+        o2.slider("Shift time, s", 0.0, 0.5, step=0.01, key=k("acc_shift_time", 0.1))
+        o3.checkbox("Traction limit", key=k("acc_traction", True))
+        o3.slider("Friction coefficient μ", 0.3, 1.6, step=0.05, key=k("acc_mu", 1.2), disabled=not traction)
+        o3.checkbox("Rider keeps the front wheel down", key=k("acc_wheelie", True))
+        o3.checkbox("Loads consistent with f_w", key=k("acc_consistent", True))
+
+if computed:
+    labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear",
+              "top_speed_rpm": "rpm at top speed", "top_speed_limit": "top speed limited by",
+              "max_speed_kmh": "max speed in run (km/h)", "time_0_100_s": "0-100 km/h (s)",
+              "time_0_200_s": "0-200 km/h (s)", "eighth_mile_s": "1/8 mile (s)",
+              "eighth_mile_trap_kmh": "1/8 mile trap (km/h)", "quarter_mile_s": "1/4 mile (s)",
+              "quarter_mile_trap_kmh": "1/4 mile trap (km/h)", "wheelie_time_s": "front wheel up (s)"}
+    with left:
+        st.subheader("Metrics")
+        st.table(page.compare_table({lab: metrics_record(m) for lab, (_, m) in results.items()}, labels))
+        for lab, run in runs.items():
+            page.csv_download(f"Download run {lab} (CSV)", lambda run=run: acceleration_columns(run),
+                              what="acceleration", variant=run.variant, setup_name=run.setup_name,
+                              key=f"acc_csv_{lab}")

@@ -12,42 +12,46 @@ from motodyn_ui import cached, figures, page, state
 page.header("Cornering", "Steady turn at a chosen roll and steering angle. *Corrected* fixes the errata of "
                          "steadyturning.m (see Thesis errata); *as published* reproduces the thesis's figures.")
 which = state.edit_target()
-k = state.kept
+k, v = state.kept, state.value
 deg = (lambda si: round(math.degrees(si), 2), math.radians)
+VIEWS = ["Figures 29 and 33: radius, speed and handlebar torque", "Figures 31 and 32: tyre forces and thrust"]
 
-c1, c2, c3 = st.columns(3)
-variant = c1.radio("Model", ["corrected", "published"], key=k("turn_variant", "corrected"),
-                   format_func={"corrected": "corrected", "published": "as published"}.get)
-roll = c1.slider("Roll angle (deg)", 5.0, 75.0, step=0.5, key=k("turn_roll", 30.0))
-steer = c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key=k("turn_steer", (1.3, 12.5)))
-with c2:
-    state.bound(st.slider, f"Caster angle, deg ({which})", "cornering.caster", key="turn_caster",
-                to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)
-with c3:
-    state.bound(st.slider, f"Trail, m ({which})", "cornering.trail", key="turn_trail",
-                min_value=0.05, max_value=0.15, step=0.001, format="%.3f")
-    state.bound(st.slider, f"CG height, m ({which})", "cornering.rear_cg_height", key="turn_cgh",
-                min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
-
+# Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn above the charts.
+controls, notes = st.container(), st.container()
+variant, roll, steer = v("turn_variant", "corrected"), v("turn_roll", 30.0), v("turn_steer", (1.3, 12.5))
+view = v("turn_view", VIEWS[0])
 steers = tuple(np.radians(np.linspace(steer[0], steer[1], 120)))
 results = {lab: cached.turning(s, variant, (math.radians(roll),), steers) for lab, s in page.setups_in_view().items()}
-for lab, res in results.items():
-    bad = ~np.asarray(res.valid)
-    if bad.any():
-        reasons = sorted(set(np.asarray(res.reason)[bad]))
-        st.warning(f"Setup {lab}: {bad.sum()} of {bad.size} points have no steady turn and are left blank: "
-                   + "; ".join(reasons))
-
-view = st.radio("Charts", ["Figures 29 and 33: radius, speed and handlebar torque",
-                          "Figures 31 and 32: tyre forces and thrust"], horizontal=True,
-                key=k("turn_view", "Figures 29 and 33: radius, speed and handlebar torque"))
 a, b = st.columns(2)
-if view.startswith("Figures 29"):
+if view == VIEWS[0]:
     page.chart(figures.radius_speed_figure(results), key="turn_fig29", where=a)
     page.chart(figures.torque_figure(results), key="turn_fig33", where=b)
 else:
     page.chart(figures.tyre_forces_figure(results), key="turn_fig31", where=a)
     page.chart(figures.thrust_steer_figure(results), key="turn_fig32", where=b)
+
+with controls:
+    c1, c2, c3 = st.columns(3)
+    c1.radio("Model", ["corrected", "published"], key=k("turn_variant", "corrected"),
+             format_func={"corrected": "corrected", "published": "as published"}.get)
+    c1.slider("Roll angle (deg)", 5.0, 75.0, step=0.5, key=k("turn_roll", 30.0))
+    c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key=k("turn_steer", (1.3, 12.5)))
+    with c2:
+        state.bound(st.slider, f"Caster angle, deg ({which})", "cornering.caster", key="turn_caster",
+                    to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)
+    with c3:
+        state.bound(st.slider, f"Trail, m ({which})", "cornering.trail", key="turn_trail",
+                    min_value=0.05, max_value=0.15, step=0.001, format="%.3f")
+        state.bound(st.slider, f"CG height, m ({which})", "cornering.rear_cg_height", key="turn_cgh",
+                    min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
+with notes:
+    for lab, res in results.items():
+        bad = ~np.asarray(res.valid)
+        if bad.any():
+            reasons = sorted(set(np.asarray(res.reason)[bad]))
+            st.warning(f"Setup {lab}: {bad.sum()} of {bad.size} points have no steady turn and are left blank: "
+                       + "; ".join(reasons))
+    st.radio("Charts", VIEWS, horizontal=True, key=k("turn_view", VIEWS[0]))
 for lab, res in results.items():
     page.csv_download(f"Download sweep {lab} (CSV)", turning_columns(res), what="cornering", variant=variant,
                       setup_name=state.get(lab).name, key=f"turn_csv_{lab}")

@@ -14,7 +14,9 @@ from motodyn_ui import cached, page, state
 page.header("Thesis errata", "For the active setup A: what steadyturning.m and rectilinear_motion.mdl print, "
                              "what the consistent model gives, and why.")
 s = state.get("A")
-roll = st.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key=state.kept("err_roll", 30.0))
+# Chart first (see motodyn_ui.page): the slider and the table are drawn into these after it.
+control, table = st.container(), st.container()
+roll = state.value("err_roll", 30.0)
 steers = tuple(np.radians(np.linspace(0.5, 12.5, 97)))
 pub = cached.turning(s, "published", (math.radians(roll),), steers)
 cor = cached.turning(s, "corrected", (math.radians(roll),), steers)
@@ -46,9 +48,6 @@ rows = [
      "torque also balances the front wheel's gyroscopic moment and the front assembly's weight and "
      "centrifugal force. Its unit is N m.", "handlebar torque (N m)", at(pub, "torque"), at(cor, "torque")),
 ]
-st.table(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
-             .set_index("erratum"))
-
 fig = go.Figure()
 for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None)):
     fig.add_trace(go.Scatter(x=np.degrees(steers), y=np.asarray(res.torque)[0], name=name, mode="lines",
@@ -56,6 +55,9 @@ for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None))
 fig.update_layout(template="plotly_white", height=380, title=f"Handlebar torque at {roll:.0f} deg of roll",
                   xaxis_title="steering angle (deg)", yaxis_title="torque (N m)")
 page.chart(fig, key="err_fig")
+control.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key=state.kept("err_roll", 30.0))
+table.table(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
+            .set_index("erratum"))
 
 
 def both_sweeps() -> dict:

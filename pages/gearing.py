@@ -15,17 +15,9 @@ from motodyn_ui import cached, figures, page, state
 page.header("Gearing", "Speeds, top speed and rpm drop per gear; thrust per gear with resistance, traction and "
                        "wheelie limits (their crossings are the best shift points); what a sprocket change does.")
 which = state.edit_target()
-c1, c2, c3 = st.columns(3)
-with c1:
-    state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="gear_front",
-                to_ui=int, to_si=int, min_value=12, max_value=18)
-with c2:
-    state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="gear_rear",
-                to_ui=int, to_si=int, min_value=34, max_value=50)
-with c3:
-    state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="gear_primary",
-                min_value=1.5, max_value=2.2, step=0.01)
 
+# Charts first (see motodyn_ui.page): the sprocket sliders edit the setup before the rerun.
+controls = st.container()
 options = AccelerationOptions()
 setups = page.setups_in_view()
 data = {lab: cached.gearing(s, options) for lab, s in setups.items()}
@@ -36,6 +28,17 @@ left, right = st.columns(2)
 page.chart(figures.speed_per_gear_figure(tables, state.get("A").engine.rev_limit / RPM), key="gear_speed_fig",
            where=left)
 page.chart(figures.thrust_figure(curves), key="gear_thrust_fig", where=right)
+
+c1, c2, c3 = controls.columns(3)
+with c1:
+    state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="gear_front",
+                to_ui=int, to_si=int, min_value=12, max_value=18)
+with c2:
+    state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="gear_rear",
+                to_ui=int, to_si=int, min_value=34, max_value=50)
+with c3:
+    state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="gear_primary",
+                min_value=1.5, max_value=2.2, step=0.01)
 
 st.subheader("Per gear")
 for lab, t in tables.items():
@@ -67,6 +70,8 @@ base = dataclasses.replace(base, transmission=dataclasses.replace(base.transmiss
                                                                   rear_sprocket=rr[0]))
 grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
     base, tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options), "Cannot score this grid")
+if grid is None:
+    st.stop()
 page.chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
 flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
         "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),

@@ -11,7 +11,7 @@ from motodyn_ui import figures, page, state
 page.header("Tyre calculator", "tire.m: a size code such as 180/55-17 or 180/55 ZR17 gives the tyre's dimensions.")
 
 code = st.text_input("Tyre size code", key=state.kept("tyre_code", state.get(state.edit_target()).tyres.rear))
-code, tyre = page.compute_or_last("tyre", lambda: (code, parse_tyre_code(code)), "Not a tyre size")
+code, tyre = page.compute_or_last("tyre", lambda: (code, parse_tyre_code(code)), "Not a tyre size") or st.stop()
 
 mm = tyre.as_mm()
 left, right = st.columns([2, 3])
