@@ -26,8 +26,8 @@ READ_JS = "() => { window.__obs.disconnect(); return window.__last - window.__t0
 T0_JS = "() => { window.__t0 = performance.now(); }"
 
 #: (page path, slider label, charts on the page) measured against the baseline.
-PAGES = [("acceleration", "Front sprocket (A)", 1), ("gearing", "Rear sprocket (A)", 3),
-         ("cornering", "Roll angle (deg)", 5), ("errata", "Roll angle (deg)", 1)]
+PAGES = [("acceleration", "Front sprocket (A)", 1), ("gearing", "Rear sprocket (A)", 2),
+         ("cornering", "Roll angle (deg)", 4), ("errata", "Roll angle (deg)", 1)]
 
 
 def _measure(page, label: str, presses: int, charts: bool) -> float:

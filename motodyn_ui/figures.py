@@ -4,9 +4,12 @@ Display units at this edge only (km/h, degrees, rpm). Long time series are
 decimated by :func:`decimate` (min and max per bucket, so peaks survive),
 because the browser's drawing, not the physics, sets the page's latency.
 
-Figures are assembled from plain trace and layout dicts and wrapped without
-Plotly's per-property validation (``_validate=False``, as plotly.express does):
-validation cost ten times the rest of a rerun. The tests check the structure.
+A figure is a Plotly figure dict, ``{"data": [...], "layout": {...}}``: what
+``go.Figure(fig)`` takes and the browser's Plotly draws. Wrapping it in
+``go.Figure`` on every rerun cost more than the rest of the script before the
+chart (validation ten times more, even unvalidated construction a few ms), so
+the pages send the dict as it is (:mod:`motodyn_ui.plot`), and the tests build
+``go.Figure`` from it, which checks every property against Plotly's schema.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ import functools
 import math
 
 import numpy as np
-import plotly.graph_objects as go
+import plotly.io as pio
 from plotly.subplots import make_subplots
 
 from motodyn_core.rectilinear import AccelerationRun
@@ -66,8 +69,17 @@ def decimate(x, y, max_points: int = MAX_POINTS):
     return np.asarray(x)[idx], np.asarray(y, dtype=float)[idx]
 
 
-def _figure(data: list, layout: dict) -> go.Figure:
-    return go.Figure(data=data, layout=layout, _validate=False)
+@functools.lru_cache(maxsize=None)
+def _template(name: str) -> dict:
+    return pio.templates[name].to_plotly_json()
+
+
+def _figure(data: list, layout: dict, template: str = "plotly") -> dict:
+    """The figure dict, with the parts of a Plotly template that its traces use (go.Figure adds the default)."""
+    tpl = _template(template)
+    types = {tr.get("type", "scatter") for tr in data}
+    layout["template"] = {"layout": tpl["layout"], "data": {k: v for k, v in tpl["data"].items() if k in types}}
+    return {"data": data, "layout": layout}
 
 
 @functools.lru_cache(maxsize=None)
@@ -110,7 +122,7 @@ def _set_axes(lay: dict, n: int, **props) -> None:
 
 # ---------------------------------------------------------------- tyre
 
-def tyre_section_figure(tyre: TyreSize, code: str) -> go.Figure:
+def tyre_section_figure(tyre: TyreSize, code: str) -> dict:
     """The tyre's cross-section to scale: a torus of radius t = W/2 on the rim (mm)."""
     w, h, t = tyre.width * 1e3, tyre.height * 1e3, tyre.section_radius * 1e3
     yc = h - t   # centre of the section's circle above the rim line y = 0
@@ -174,7 +186,7 @@ def _limit_traces(run: AccelerationRun, label: str, axis: int) -> list:
     return out
 
 
-def acceleration_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
+def acceleration_figure(runs: dict[str, AccelerationRun]) -> dict:
     """Figure 20: the six outputs of rectilinear_motion.mdl, A solid and B dashed.
 
     The acceleration of the first run is coloured by what limits it, and the
@@ -210,7 +222,7 @@ def acceleration_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
     return _figure(data, lay)
 
 
-def two_gears_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
+def two_gears_figure(runs: dict[str, AccelerationRun]) -> dict:
     """Figure 21: speed and acceleration of the same machine in two gears.
 
     Labels are ``"gear N"`` (colour per gear) or ``"B: gear N"``, drawn dashed for setup B.
@@ -233,44 +245,44 @@ def two_gears_figure(runs: dict[str, AccelerationRun]) -> go.Figure:
 
 # ---------------------------------------------------------------- gearing
 
-def speed_per_gear_figure(tables: dict, rev_limit_rpm: float) -> go.Figure:
-    """Road speed in each gear against engine speed, up to the rev limit."""
+def gearing_figure(tables: dict, curves: dict, rev_limit_rpm: float) -> dict:
+    """Road speed per gear against engine speed (left) and thrust per gear against speed (right).
+
+    One figure, so that the browser draws both panels in one pass. Speed is drawn up to the
+    rev limit; thrust comes with drag + rolling resistance, the wheelie and traction limits
+    and, dotted, the best shift points. Setup B is dashed; a setup's traces share one legend group.
+    """
     rpm = np.array([0.0, rev_limit_rpm])
-    data = [dict(type="scatter", x=rpm, y=v10k * rpm / 10000 * KMH, mode="lines", name=f"{label} gear {g}",
-                 legendgroup=label, line=dict(color=COLOURS.get(label), dash=None if k == 0 else "dash"))
-            for k, (label, table) in enumerate(tables.items())
-            for g, v10k in zip(table.gear, table.speed_at_10000_rpm)]
-    lay = _layout("Road speed per gear", 420, hovermode="closest", legend=_SIDE_LEGEND,
-                  margin=dict(l=50, r=20, t=60, b=50),
-                  xaxis=dict(title=dict(text="engine speed (rpm)")), yaxis=dict(title=dict(text="speed (km/h)")))
-    return _figure(data, lay)
-
-
-def thrust_figure(curves: dict) -> go.Figure:
-    """Thrust per gear against speed, with drag + rolling resistance and the limits."""
     data, shapes = [], []
-    for k, (label, c) in enumerate(curves.items()):
-        dash = None if k == 0 else "dash"
+    for k, label in enumerate(tables):
+        colour, dash = COLOURS.get(label), None if k == 0 else "dash"
+        data += [_line(rpm, v10k * rpm / 10000 * KMH, f"{label} gear {g}", colour, dash=dash, group=label,
+                       show=False, decim=False)
+                 for g, v10k in zip(tables[label].gear, tables[label].speed_at_10000_rpm)]
+        c = curves[label]
         v = c.speed * KMH
         for g in range(c.thrust.shape[0]):
-            data.append(_line(v, np.where(c.in_range[g], c.thrust[g], np.nan), f"{label} gear {g + 1}",
-                              COLOURS.get(label), dash=dash, group=label, width=1.8, decim=False))
-        data.append(_line(v, c.resistance, f"{label} drag + rolling", "black", dash=dash, decim=False))
+            data.append(_line(v, np.where(c.in_range[g], c.thrust[g], np.nan), f"{label} gear {g + 1}", colour,
+                              dash=dash, group=label, width=1.8, axis=2, decim=False))
+        data.append(_line(v, c.resistance, f"{label} drag + rolling", "black", dash=dash, axis=2, decim=False))
         data.append(_line(v[[0, -1]], [c.wheelie_limit] * 2, f"{label} wheelie limit", "#d62728", dash="dot",
-                          decim=False))
+                          axis=2, decim=False))
         if math.isfinite(c.traction_limit):
             data.append(_line(v[[0, -1]], [c.traction_limit] * 2, f"{label} traction limit", "#ff7f0e",
-                              dash="dot", decim=False))
-        shapes += [dict(type="line", xref="x", yref="y domain", x0=vs * KMH, x1=vs * KMH, y0=0, y1=1,
+                              dash="dot", axis=2, decim=False))
+        shapes += [dict(type="line", xref="x2", yref="y2 domain", x0=vs * KMH, x1=vs * KMH, y0=0, y1=1,
                         line=dict(color="#999", width=1, dash="dot")) for vs in c.shift_speed]
-    lay = _layout("Thrust per gear (dotted verticals: best shift points)", 460, hovermode="closest",
-                  legend=_SIDE_LEGEND, margin=dict(l=50, r=20, t=60, b=50),
-                  shapes=shapes, xaxis=dict(title=dict(text="speed (km/h)")),
-                  yaxis=dict(title=dict(text="thrust at the rear wheel (N)"), range=[0, 4000]))
+    lay = _layout("Speed and thrust per gear (dotted verticals: best shift points)", 460,
+                  (1, 2, ("road speed per gear", "thrust at the rear wheel"), 0.08, 0.1), hovermode="closest",
+                  legend=_SIDE_LEGEND, margin=dict(l=50, r=20, t=80, b=50), shapes=shapes)
+    lay["xaxis"]["title"] = dict(text="engine speed (rpm)")
+    lay["yaxis"]["title"] = dict(text="speed (km/h)")
+    lay["xaxis2"]["title"] = dict(text="speed (km/h)")
+    lay["yaxis2"].update(title=dict(text="thrust (N)"), range=[0, 4000])
     return _figure(data, lay)
 
 
-def heatmap_figure(grid: dict, metric: str) -> go.Figure:
+def heatmap_figure(grid: dict, metric: str) -> dict:
     """Front x rear sprocket heatmap of ``"time_0_200"`` [s] or ``"top_speed"`` [km/h]."""
     z = grid[metric] * (KMH if metric == "top_speed" else 1.0)
     fmt = "%.1f" if metric == "top_speed" else "%.2f"
@@ -296,16 +308,28 @@ def _steer_traces(results: dict, attr: str, scale: float, axis: int = 1, suffix:
             for k, (label, res) in enumerate(results.items())]
 
 
-def radius_speed_figure(results: dict) -> go.Figure:
-    """Figure 29: turn radius and speed against steering angle."""
-    data = _steer_traces(results, "radius", 1.0, 1) + _steer_traces(results, "speed", KMH, 2)
-    lay = _layout("Curvature and velocity (Figure 29)", 380,
-                  (1, 2, ("turn radius R_cr (m)", "speed (km/h)"), 0.1, 0.1))
-    _set_axes(lay, 2, xaxis=dict(title=dict(text="steering angle (deg)")))
+def turn_figure(results: dict) -> dict:
+    """Figures 29 and 33: turn radius, speed and handlebar torque against steering angle.
+
+    One figure of three panels, so that the browser draws them in one pass; the torque panel
+    adds the corrected model's parts of the torque for the first setup.
+    """
+    data = (_steer_traces(results, "radius", 1.0, 1) + _steer_traces(results, "speed", KMH, 2)
+            + _steer_traces(results, "torque", 1.0, 3, suffix=": torque"))
+    first_label, first = next(iter(results.items()))
+    if first.variant == "corrected":
+        for attr, col in (("torque_tyre", "#2ca02c"), ("torque_gyro", "#9467bd"),
+                          ("torque_weight", "#8c564b"), ("torque_centrifugal", "#17becf")):
+            data.append(dict(type="scatter", x=np.ravel(first.steer) * DEG, y=np.ravel(getattr(first, attr)),
+                             mode="lines", name=f"{first_label}: {attr.split('_')[1]} part", xaxis="x3",
+                             yaxis="y3", line=dict(color=col, dash="dot", width=1.5)))
+    lay = _layout("Curvature, velocity (Figure 29) and torque in the handlebar (Figure 33)", 420,
+                  (1, 3, ("turn radius R_cr (m)", "speed (km/h)", "handlebar torque (N m)"), 0.07, 0.1))
+    _set_axes(lay, 3, xaxis=dict(title=dict(text="steering angle (deg)")))
     return _figure(data, lay)
 
 
-def tyre_forces_figure(results: dict) -> go.Figure:
+def tyre_forces_figure(results: dict) -> dict:
     """Figure 31: vertical loads and lateral forces of both tyres against steer."""
     names = [("front_load", "Front load N_f (N)"), ("rear_load", "Rear load N_r (N)"),
              ("front_lateral", "Front lateral force F_sf (N)"), ("rear_lateral", "Rear lateral force F_sr (N)")]
@@ -316,29 +340,14 @@ def tyre_forces_figure(results: dict) -> go.Figure:
     return _figure(data, lay)
 
 
-def thrust_steer_figure(results: dict) -> go.Figure:
+def thrust_steer_figure(results: dict) -> dict:
     """Figure 32: the thrust that holds the speed, against steer."""
     lay = _layout("Motorcycle thrust (Figure 32)", 360, xaxis=dict(title=dict(text="steering angle (deg)")),
                   yaxis=dict(title=dict(text="thrust S (N)")))
     return _figure(_steer_traces(results, "thrust", 1.0), lay)
 
 
-def torque_figure(results: dict) -> go.Figure:
-    """Figure 33: handlebar torque against steer, with the corrected model's parts."""
-    data = _steer_traces(results, "torque", 1.0, suffix=": torque")
-    first_label, first = next(iter(results.items()))
-    if first.variant == "corrected":
-        for attr, col in (("torque_tyre", "#2ca02c"), ("torque_gyro", "#9467bd"),
-                          ("torque_weight", "#8c564b"), ("torque_centrifugal", "#17becf")):
-            data.append(dict(type="scatter", x=np.ravel(first.steer) * DEG, y=np.ravel(getattr(first, attr)),
-                             mode="lines", name=f"{first_label}: {attr.split('_')[1]} part",
-                             line=dict(color=col, dash="dot", width=1.5)))
-    lay = _layout("Torque in the handlebar (Figure 33)", 400, xaxis=dict(title=dict(text="steering angle (deg)")),
-                  yaxis=dict(title=dict(text="torque (N m)")))
-    return _figure(data, lay)
-
-
-def roll_family_figure(result, attr: str = "torque", label: str = "torque (N m)") -> go.Figure:
+def roll_family_figure(result, attr: str = "torque", label: str = "torque (N m)") -> dict:
     """A family of curves against steer, one per roll angle (rows of a grid result)."""
     rolls = np.asarray(result.roll)[:, 0] * DEG
     steer = np.asarray(result.steer)[0] * DEG
@@ -350,7 +359,7 @@ def roll_family_figure(result, attr: str = "torque", label: str = "torque (N m)"
     return _figure(data, lay)
 
 
-def roll_angle_figure(ideal_deg, curves: dict) -> go.Figure:
+def roll_angle_figure(ideal_deg, curves: dict) -> dict:
     """Figures 26-27: motorcycle roll against ideal roll for several tyres or CG heights."""
     data = [dict(type="scatter", x=ideal_deg, y=ideal_deg, mode="lines", name="thin tyre (ideal)",
                  line=dict(color="black", dash="dot"))]
@@ -362,7 +371,7 @@ def roll_angle_figure(ideal_deg, curves: dict) -> go.Figure:
     return _figure(data, lay)
 
 
-def riding_style_figure(styles: dict) -> go.Figure:
+def riding_style_figure(styles: dict) -> dict:
     """Figure 28: the motorcycle's roll for the same turn in each riding style."""
     names = list(styles)
     vals = [styles[n] * DEG for n in names]
@@ -371,3 +380,15 @@ def riding_style_figure(styles: dict) -> go.Figure:
     lay = _layout("Driving style (Figure 28)", 360, hovermode="closest",
                   yaxis=dict(title=dict(text="motorcycle roll angle (deg)"), range=[0, max(vals) * 1.2]))
     return _figure(data, lay)
+
+
+# ---------------------------------------------------------------- errata
+
+def errata_torque_figure(steer_deg, published, corrected, roll_deg: float) -> dict:
+    """Handlebar torque [N m] against steer [deg] at one roll angle, as published (dashed) and corrected."""
+    data = [dict(type="scatter", x=np.asarray(steer_deg), y=np.asarray(y, dtype=float), name=name, mode="lines",
+                 line=dict(dash=dash))
+            for y, name, dash in ((published, "as published", "dash"), (corrected, "corrected", None))]
+    lay = _layout(f"Handlebar torque at {roll_deg:.0f} deg of roll", 380, hovermode="closest",
+                  xaxis=dict(title=dict(text="steering angle (deg)")), yaxis=dict(title=dict(text="torque (N m)")))
+    return _figure(data, lay, template="plotly_white")

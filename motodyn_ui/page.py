@@ -79,13 +79,25 @@ def compare_table(records: dict, labels: dict | None = None) -> pd.DataFrame:
     return df.apply(lambda col: col.map(_fmt))
 
 
-def formatted(columns: dict, fmt: str) -> pd.DataFrame:
-    """Columns as a table of text, numbers formatted by ``fmt`` (show it with ``hide_index=True``).
+def table(data, *, fmt: str | None = None, hide_index: bool = False, labels: dict | None = None) -> None:
+    """A table at its full height: float columns shown with printf ``fmt``, text right-aligned.
 
-    Text cells cost the browser and the server less than a pandas Styler, which
-    Streamlit turns into per-cell display values on every rerun.
+    ``labels`` renames column headers on screen only (the data, and its CSV, keep their names).
+    An ``st.dataframe``, not ``st.table``: the browser renders each of ``st.table``'s cells
+    as Markdown, and a table of a hundred cells cost more to redraw on a slider move than
+    the chart above it.
     """
-    return pd.DataFrame({k: [_fmt(x, fmt) for x in v] for k, v in columns.items()})
+    df = data if isinstance(data, pd.DataFrame) else pd.DataFrame(data)
+    labels = labels or {}
+    config = {}
+    for c in df.columns:
+        if fmt and df[c].dtype.kind == "f":
+            config[c] = st.column_config.NumberColumn(labels.get(c), format=fmt)
+        elif pd.api.types.is_string_dtype(df[c]):
+            config[c] = st.column_config.TextColumn(labels.get(c), alignment="right")
+        elif c in labels:
+            config[c] = st.column_config.Column(labels[c])
+    st.dataframe(df, hide_index=hide_index, height="content", column_config=config, placeholder="")
 
 
 def _fmt(x, fmt: str = "{:.2f}") -> str:

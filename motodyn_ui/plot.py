@@ -77,12 +77,11 @@ _component = st.components.v2.component("motodyn.plotly", js=_JS, isolate_styles
 _CONFIG = {"responsive": True, "displaylogo": False}
 
 
-def spec(fig) -> str:
-    """The JSON the browser receives for a figure: data, layout and config."""
-    body = fig.to_json()
-    return '{"config": %s, %s' % (plotly.io.json.to_json_plotly(_CONFIG), body[1:])
+def spec(fig: dict) -> str:
+    """The JSON the browser receives for a figure dict (see :mod:`motodyn_ui.figures`): data, layout, config."""
+    return plotly.io.json.to_json_plotly({"data": fig["data"], "layout": fig["layout"], "config": _CONFIG})
 
 
-def chart(fig, *, key: str) -> None:
-    """Draw a Plotly figure under a fixed key, redrawn in place when the figure changes."""
+def chart(fig: dict, *, key: str) -> None:
+    """Draw a Plotly figure dict under a fixed key, redrawn in place when the figure changes."""
     _component(key=key, data=spec(fig), width="stretch")

@@ -22,11 +22,10 @@ variant, roll, steer = v("turn_variant", "corrected"), v("turn_roll", 30.0), v("
 view = v("turn_view", VIEWS[0])
 steers = tuple(np.radians(np.linspace(steer[0], steer[1], 120)))
 results = {lab: cached.turning(s, variant, (math.radians(roll),), steers) for lab, s in page.setups_in_view().items()}
-a, b = st.columns(2)
 if view == VIEWS[0]:
-    page.chart(figures.radius_speed_figure(results), key="turn_fig29", where=a)
-    page.chart(figures.torque_figure(results), key="turn_fig33", where=b)
+    page.chart(figures.turn_figure(results), key="turn_fig29_33")
 else:
+    a, b = st.columns(2)
     page.chart(figures.tyre_forces_figure(results), key="turn_fig31", where=a)
     page.chart(figures.thrust_steer_figure(results), key="turn_fig32", where=b)
 

@@ -4,12 +4,11 @@ import math
 
 import numpy as np
 import pandas as pd
-import plotly.graph_objects as go
 import streamlit as st
 
 from motodyn_core.rectilinear import wheelie_threshold
 from motodyn_core.tables import turning_columns
-from motodyn_ui import cached, page, state
+from motodyn_ui import cached, figures, page, state
 
 page.header("Thesis errata", "For the active setup A: what steadyturning.m and rectilinear_motion.mdl print, "
                              "what the consistent model gives, and why.")
@@ -48,12 +47,7 @@ rows = [
      "torque also balances the front wheel's gyroscopic moment and the front assembly's weight and "
      "centrifugal force. Its unit is N m.", "handlebar torque (N m)", at(pub, "torque"), at(cor, "torque")),
 ]
-fig = go.Figure()
-for res, name, dash in ((pub, "as published", "dash"), (cor, "corrected", None)):
-    fig.add_trace(go.Scatter(x=np.degrees(steers), y=np.asarray(res.torque)[0], name=name, mode="lines",
-                             line=dict(dash=dash)))
-fig.update_layout(template="plotly_white", height=380, title=f"Handlebar torque at {roll:.0f} deg of roll",
-                  xaxis_title="steering angle (deg)", yaxis_title="torque (N m)")
+fig = figures.errata_torque_figure(np.degrees(steers), np.asarray(pub.torque)[0], np.asarray(cor.torque)[0], roll)
 page.chart(fig, key="err_fig")
 control.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key=state.kept("err_roll", 30.0))
 table.table(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])

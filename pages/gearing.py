@@ -24,10 +24,7 @@ data = {lab: cached.gearing(s, options) for lab, s in setups.items()}
 tables = {lab: t for lab, (t, _) in data.items()}
 curves = {lab: c for lab, (_, c) in data.items()}
 
-left, right = st.columns(2)
-page.chart(figures.speed_per_gear_figure(tables, state.get("A").engine.rev_limit / RPM), key="gear_speed_fig",
-           where=left)
-page.chart(figures.thrust_figure(curves), key="gear_thrust_fig", where=right)
+page.chart(figures.gearing_figure(tables, curves, state.get("A").engine.rev_limit / RPM), key="gear_fig")
 
 c1, c2, c3 = controls.columns(3)
 with c1:
@@ -40,11 +37,15 @@ with c3:
     state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="gear_primary",
                 min_value=1.5, max_value=2.2, step=0.01)
 
+GEAR_LABELS = {"gear_ratio": "gear ratio", "overall_ratio": "overall ratio",
+               "speed_kmh_at_10000_rpm": "km/h at 10000 rpm", "speed_kmh_at_rev_limit": "km/h at rev limit",
+               "top_speed_kmh": "top speed km/h", "rev_limited": "rev-limited", "shift_speed_kmh": "shift at km/h",
+               "rpm_after_shift": "rpm after shift", "rpm_drop": "rpm drop"}
 st.subheader("Per gear")
 for lab, t in tables.items():
     cols = gearing_columns(t)
     st.caption(f"Setup {lab}: {setups[lab].name}")
-    st.table(page.formatted(cols, "{:.2f}"), hide_index=True)
+    page.table(cols, fmt="%.2f", hide_index=True, labels=GEAR_LABELS)
     page.csv_download(f"Download gear table {lab} (CSV)", cols, what="gearing", variant="corrected",
                       setup_name=setups[lab].name, key=f"gear_csv_{lab}")
 
@@ -52,8 +53,9 @@ st.subheader(f"Sprocket changes from {state.get('A').transmission.front_sprocket
              f"{state.get('A').transmission.rear_sprocket} (setup A)")
 fd, rd = np.arange(-2, 3), np.arange(-4, 5)
 ch = sprocket_change(state.get("A"), fd[:, None], rd[None, :])
-st.table(pd.DataFrame([[f"{x:+.1f} %" for x in row] for row in ch.ratio_change * 100],
-                      index=[f"front {d:+d}" for d in fd], columns=[f"rear {d:+d}" for d in rd]))
+change = pd.DataFrame(ch.ratio_change * 100, index=[f"front {d:+d}" for d in fd],
+                      columns=[f"rear {d:+d}" for d in rd])
+page.table(change, fmt="%+.1f %%")
 st.caption("Change of the overall ratio; speed at a given rpm (and rev-limited top speed per gear) changes by "
            "1/(1 + x) - 1.")
 

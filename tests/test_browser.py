@@ -11,8 +11,8 @@ from motodyn_core import ducati_848, setup_to_json
 from motodyn_ui.state import encode_setup
 from tests.browser import ARTIFACTS, chart_data, launch, open_page, press_and_wait, settle, slider, streamlit_server
 
-PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 1), ("gearing", "gearing", 3),
-         ("cornering", "cornering", 5), ("setups", "setups", 0), ("errata", "errata", 1)]
+PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 1), ("gearing", "gearing", 2),
+         ("cornering", "cornering", 4), ("setups", "setups", 0), ("errata", "errata", 1)]
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
 
 
@@ -46,8 +46,8 @@ def test_page_loads_without_error(page, path, name, charts):
 
 
 @pytest.mark.parametrize("path, label, charts", [("acceleration", "Front sprocket (A)", 1),
-                                                 ("cornering", "Roll angle (deg)", 5),
-                                                 ("gearing", "Rear sprocket (A)", 3)])
+                                                 ("cornering", "Roll angle (deg)", 4),
+                                                 ("gearing", "Rear sprocket (A)", 2)])
 def test_slider_press_rerenders_chart(page, path, label, charts):
     url, pg = page
     open_page(pg, url, path, charts)

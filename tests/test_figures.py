@@ -19,6 +19,11 @@ from motodyn_ui import figures
 S = ducati_848()
 
 
+def as_figure(build, *args) -> go.Figure:
+    """A builder's figure dict as go.Figure, which checks every property against Plotly's schema."""
+    return go.Figure(build(*args))
+
+
 def ys(fig: go.Figure, with_gaps: bool = True):
     """(name, y) of every trace; ``with_gaps=False`` leaves out the per-limit segments, which have gaps."""
     for tr in fig.data:
@@ -42,7 +47,7 @@ def test_decimate_keeps_extremes_and_order(values, n):
 
 def test_acceleration_figure_layout_and_overlay():
     runs = {"A": simulate_corrected(S), "B": simulate_published(S, 4)}
-    fig = figures.acceleration_figure(runs)
+    fig = as_figure(figures.acceleration_figure, runs)
     assert len(fig.layout.annotations) >= 6
     b = [tr for tr in fig.data if tr.legendgroup == "B"]
     assert len(b) == 6 and all(tr.line.dash == "dash" for tr in b)
@@ -52,7 +57,7 @@ def test_acceleration_figure_layout_and_overlay():
 
 
 def test_tyre_section_is_to_scale():
-    fig = figures.tyre_section_figure(parse_tyre_code("180/55-17"), "180/55-17")
+    fig = as_figure(figures.tyre_section_figure, parse_tyre_code("180/55-17"), "180/55-17")
     tr = fig.data[0]
     assert max(tr.y) == pytest.approx(99.0, abs=0.01)     # the crown at the sidewall height
     assert max(tr.x) - min(tr.x) == pytest.approx(180.0, abs=0.05)   # widest at the equator: W
@@ -64,18 +69,24 @@ def test_tyre_section_is_to_scale():
 def test_gearing_figures():
     t = gearing_table(S)
     c = thrust_curves(S, np.linspace(1, 90, 100))
-    f1 = figures.speed_per_gear_figure({"A": t}, 11000)
-    assert len(f1.data) == 6 and max(f1.data[5].y) == pytest.approx(t.speed_at_rev_limit[5] * 3.6)
-    f2 = figures.thrust_figure({"A": c})
-    assert any("wheelie" in tr.name for tr in f2.data) and any("traction" in tr.name for tr in f2.data)
+    f = as_figure(figures.gearing_figure, {"A": t}, {"A": c}, 11000)
+    speed = [tr for tr in f.data if tr.xaxis == "x"]
+    thrust = [tr for tr in f.data if tr.xaxis == "x2"]
+    assert len(speed) == 6 and max(speed[5].y) == pytest.approx(t.speed_at_rev_limit[5] * 3.6)
+    assert max(speed[5].x) == 11000
+    assert np.nanmax(thrust[0].y) == pytest.approx(np.max(c.thrust[0][c.in_range[0]]))
+    assert any("wheelie" in tr.name for tr in thrust) and any("traction" in tr.name for tr in thrust)
+    assert len(f.layout.shapes) == len(c.shift_speed) and all(sh.xref == "x2" for sh in f.layout.shapes)
+    # The legend lists the thrust panel; every gear line of a setup, in either panel, toggles with it.
+    assert not any(tr.showlegend for tr in speed) and {tr.legendgroup for tr in f.data if "gear" in tr.name} == {"A"}
     g = sprocket_grid(S, np.array([14, 15]), np.array([38, 39, 40]))
-    h = figures.heatmap_figure(g, "time_0_200")
+    h = as_figure(figures.heatmap_figure, g, "time_0_200")
     assert np.allclose(h.data[0].z, g["time_0_200"])
 
 
 def test_heatmap_labels_unreached_cells():
     g = sprocket_grid(S, np.array([15]), np.array([39]), AccelerationOptions(duration=3.0))
-    h = figures.heatmap_figure(g, "time_0_200")
+    h = as_figure(figures.heatmap_figure, g, "time_0_200")
     assert h.data[0].text[0][0] == "not reached"
 
 
@@ -96,7 +107,7 @@ def test_acceleration_sliders_never_plot_nan(front, rear, primary, mass, cda, cg
                                rev_limiter=flags[4], driveline_losses=flags[5], consistent_loads=flags[6],
                                shift_time=shift_time, start_gear=gear)
     run = simulate_published(s, gear) if variant == "published" else simulate_corrected(s, opts)
-    fig = figures.acceleration_figure({"A": run})
+    fig = as_figure(figures.acceleration_figure, {"A": run})
     for name, y in ys(fig):
         assert not np.any(np.isinf(y)), name
     for name, y in ys(fig, with_gaps=False):
@@ -119,8 +130,8 @@ def test_cornering_sliders_plot_numbers_or_gaps_with_reasons(roll, lo, width, ca
     model = turn_corrected if variant == "corrected" else turn_published
     res = model(s, np.array([math.radians(roll)])[:, None], steer[None, :])
     valid = np.ravel(res.valid)
-    for fig in (figures.radius_speed_figure({"A": res}), figures.tyre_forces_figure({"A": res}),
-                figures.thrust_steer_figure({"A": res}), figures.torque_figure({"A": res})):
+    for build in (figures.turn_figure, figures.tyre_forces_figure, figures.thrust_steer_figure):
+        fig = as_figure(build, {"A": res})
         for name, y in ys(fig):
             assert np.all(np.isfinite(y[valid])), name
             assert np.all(np.isnan(y[~valid])), name
@@ -132,9 +143,49 @@ def test_cornering_sliders_plot_numbers_or_gaps_with_reasons(roll, lo, width, ca
 
 
 def test_figure_json_is_deterministic():
-    a = figures.acceleration_figure({"A": simulate_corrected(S)}).to_json()
-    b = figures.acceleration_figure({"A": simulate_corrected(S)}).to_json()
+    a = as_figure(figures.acceleration_figure, {"A": simulate_corrected(S)}).to_json()
+    b = as_figure(figures.acceleration_figure, {"A": simulate_corrected(S)}).to_json()
     assert a == b
     r = turn_corrected(S, np.radians([[20], [30]]), np.radians([1.0, 2.0, 3.0]))
-    f = figures.roll_family_figure(r)
+    f = as_figure(figures.roll_family_figure, r)
     assert len(f.data) == 2 and np.allclose(f.data[1].y, r.torque[1])
+
+
+def _every_figure():
+    """(name, figure dict) of every builder, on the preset's results."""
+    from motodyn_core.turning import combined_cg_offset, roll_angle
+
+    run, res = simulate_corrected(S), turn_corrected(S, np.radians([[30.0]]), np.radians(np.linspace(1, 12, 40)))
+    fam = turn_corrected(S, np.radians([[20.0], [40.0]]), np.radians(np.linspace(1, 12, 40)))
+    ideal = np.radians(np.linspace(0, 55, 12))
+    yield "tyre_section", figures.tyre_section_figure(parse_tyre_code("180/55-17"), "180/55-17")
+    yield "acceleration", figures.acceleration_figure({"A": run, "B": simulate_published(S, 4)})
+    yield "two_gears", figures.two_gears_figure({"gear 1": run, "B: gear 2": simulate_corrected(S, AccelerationOptions(
+        shifting=False, start_gear=2))})
+    yield "gearing", figures.gearing_figure({"A": gearing_table(S)}, {"A": thrust_curves(S, np.linspace(1, 90, 50))},
+                                            11000)
+    yield "heatmap", figures.heatmap_figure(sprocket_grid(S, np.array([14, 15]), np.array([38, 39])), "top_speed")
+    for build in (figures.turn_figure, figures.tyre_forces_figure, figures.thrust_steer_figure):
+        yield build.__name__, build({"A": res})
+    yield "roll_family", figures.roll_family_figure(fam, "speed", "speed (m/s)")
+    yield "roll_angle", figures.roll_angle_figure(np.degrees(ideal), {"180 mm": roll_angle(ideal, cg_height=0.5,
+                                                                                          section_radius=0.09)})
+    yield "riding_style", figures.riding_style_figure({"A upright": 0.7, "D hanging off": roll_angle(
+        0.7, cg_height=0.5, section_radius=0.09, cg_offset=combined_cg_offset(160.0, 75.0, 0.2))})
+    yield "errata_torque", figures.errata_torque_figure(np.linspace(1, 12, 40), res.torque[0], res.torque[0] * 2, 30)
+
+
+@pytest.mark.parametrize("name, fig", list(_every_figure()), ids=lambda v: v if isinstance(v, str) else "")
+def test_every_figure_is_valid_plotly_and_sent_as_json(name, fig):
+    import json
+
+    from motodyn_ui import plot
+
+    checked = go.Figure(fig)          # raises on any property Plotly does not know
+    assert checked.data and fig["layout"]["template"]["layout"]
+    assert {tr.get("type", "scatter") for tr in fig["data"]} == set(fig["layout"]["template"]["data"])
+    sent = json.loads(plot.spec(fig))            # strict JSON: NaN and inf go as null
+    assert sent["config"]["displaylogo"] is False and len(sent["data"]) == len(fig["data"])
+    first = np.asarray(fig["data"][0].get("y", fig["data"][0].get("z")), dtype=float)
+    assert np.allclose(np.asarray(sent["data"][0].get("y", sent["data"][0].get("z")), dtype=float), first,
+                       equal_nan=True)

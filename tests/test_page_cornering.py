@@ -17,12 +17,14 @@ def test_defaults_match_core():
     at = app("pages/cornering.py")
     no_exception(at)
     ref = turn_corrected(ducati_848(), np.radians(30.0), steers())
-    tq = trace(chart(at, "turn_fig33"), "A: torque")
+    tq = trace(chart(at, "turn_fig29_33"), "A: torque")
     assert np.allclose(tq["y"], ref.torque)
     assert np.allclose(tq["x"], np.degrees(steers()))
-    parts = [t["name"] for t in chart(at, "turn_fig33")["data"]]
+    parts = [t["name"] for t in chart(at, "turn_fig29_33")["data"]]
     assert any("gyro" in p for p in parts)
-    for key in ("turn_fig29", "turn_family_fig", "turn_roll_fig", "turn_style_fig"):
+    assert np.allclose(trace(chart(at, "turn_fig29_33"), "A", 0)["y"], ref.radius)
+    assert np.allclose(trace(chart(at, "turn_fig29_33"), "A", 1)["y"], ref.speed * 3.6)
+    for key in ("turn_family_fig", "turn_roll_fig", "turn_style_fig"):
         assert chart(at, key)["data"]
     at.radio(key="turn_view").set_value("Figures 31 and 32: tyre forces and thrust").run()
     no_exception(at)
@@ -35,12 +37,12 @@ def test_published_variant_and_roll_slider():
     at = app("pages/cornering.py")
     at.radio(key="turn_variant").set_value("published").run()
     at.slider(key="turn_roll").set_value(30.0).run()
-    tq = trace(chart(at, "turn_fig33"), "A: torque")
+    tq = trace(chart(at, "turn_fig29_33"), "A: torque")
     assert 100 <= np.min(tq["y"]) and np.max(tq["y"]) <= 108
     at.slider(key="turn_roll").set_value(40.0).run()
     no_exception(at)
     ref = turn_published(ducati_848(), np.radians(40.0), steers())
-    assert np.allclose(trace(chart(at, "turn_fig33"), "A: torque")["y"], ref.torque)
+    assert np.allclose(trace(chart(at, "turn_fig29_33"), "A: torque")["y"], ref.torque)
 
 
 def test_csv_equals_core_and_masked_points_warn():
@@ -53,7 +55,7 @@ def test_csv_equals_core_and_masked_points_warn():
     at.slider(key="turn_steer").set_value((5.0, 30.0)).run()
     no_exception(at)
     assert "no steady turn" in at.warning[0].value
-    y = np.asarray(trace(chart(at, "turn_fig33"), "A: torque")["y"], dtype=float)
+    y = np.asarray(trace(chart(at, "turn_fig29_33"), "A: torque")["y"], dtype=float)
     assert np.isnan(y).any() and np.isfinite(y).any()     # gaps, not numbers
 
 
@@ -68,5 +70,5 @@ def test_overlay_b():
     at = app("pages/cornering.py")
     at.session_state["compare"] = True
     at.run()
-    names = [t["name"] for t in chart(at, "turn_fig29")["data"]]
+    names = [t["name"] for t in chart(at, "turn_fig29_33")["data"]]
     assert "A" in names and "B" in names

@@ -14,13 +14,15 @@ from tests.conftest import app, chart, download, no_exception, trace
 def test_defaults_render_all_parts():
     at = app("pages/gearing.py")
     no_exception(at)
-    for key in ("gear_speed_fig", "gear_thrust_fig", "gear_heatmap"):
+    for key in ("gear_fig", "gear_heatmap"):
         assert chart(at, key)["data"]
-    table = at.table[0].value.set_index("gear")     # shown as text, two decimals
-    assert table.loc["6", "speed_kmh_at_10000_rpm"] == "259.84"
-    assert table.loc["6", "rev_limited"] in ("yes", "no")
-    change = at.table[1].value
-    assert change.loc["front -1", "rear +0"] == f"{100 * (15 / 14 - 1):+.1f} %"
+    ref = gearing_table(ducati_848())
+    table = at.dataframe[0].value.set_index("gear")
+    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(ref.speed_at_10000_rpm[5] * 3.6)
+    assert round(table.loc[6, "speed_kmh_at_10000_rpm"], 2) == 259.84
+    assert table["rev_limited"].dtype == bool
+    change = at.dataframe[1].value
+    assert change.loc["front -1", "rear +0"] == pytest.approx(100 * (15 / 14 - 1))
     assert download(at, "gear_csv_A") == to_csv(gearing_columns(gearing_table(ducati_848())))
 
 
@@ -42,10 +44,10 @@ def test_rear_sprocket_slider_changes_speeds():
     no_exception(at)
     s = ducati_848()
     s44 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, rear_sprocket=44))
-    table = at.table[0].value.set_index("gear")
-    assert float(table.loc["6", "speed_kmh_at_10000_rpm"]) == pytest.approx(
+    table = at.dataframe[0].value.set_index("gear")
+    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(
         gearing_table(s44).speed_at_10000_rpm[5] * 3.6, abs=0.005)
-    six = trace(chart(at, "gear_speed_fig"), "A gear 6")
+    six = trace(chart(at, "gear_fig"), "A gear 6")     # the speed panel's line comes first
     assert np.max(six["y"]) == pytest.approx(gearing_table(s44).speed_at_rev_limit[5] * 3.6)
 
 
