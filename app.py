@@ -2,6 +2,7 @@
 
 import streamlit as st
 
+import motodyn_ui
 from motodyn_ui import state
 
 if "setup_A" not in st.session_state:
@@ -28,3 +29,4 @@ with st.sidebar:
 
 page.run()
 state.sync_query_params()
+motodyn_ui.freeze_startup_objects()   # after the first run, once its page's imports are done

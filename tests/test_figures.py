@@ -54,6 +54,9 @@ def test_acceleration_figure_layout_and_overlay():
     assert sum(tr.showlegend for tr in b) == 1
     # The published run's front load goes below -300 N only in the first instants: the axis stays readable.
     assert fig.layout.yaxis5.range[0] >= -400
+    # Each column's two panels share one time axis, labelled once under the bottom panel.
+    assert [fig.layout[f"xaxis{i or ''}"].matches for i in (0, 2, 3)] == ["x4", "x5", "x6"]
+    assert fig.layout.xaxis2.showticklabels is False and fig.layout.xaxis5.title.text == "time (s)"
 
 
 def test_tyre_section_is_to_scale():

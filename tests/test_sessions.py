@@ -108,3 +108,18 @@ def test_eight_sessions_at_once_keep_their_own_setups():
           f"{rss_start:.0f} -> {rss_end:.0f} MB")
     assert rss_end < RSS_BOUND_MB
     assert rss_end - rss_start < GROWTH_BOUND_MB
+
+
+def test_the_entry_point_freezes_startup_objects_once(monkeypatch):
+    """Full collections over Streamlit's and Plotly's long-lived objects paused the server ~0.1 s per rerun."""
+    import gc
+
+    from tests.conftest import app
+
+    at = app("app.py")
+    assert gc.get_freeze_count() > 10_000
+    again = []
+    monkeypatch.setattr(gc, "freeze", lambda: again.append("freeze"))
+    monkeypatch.setattr(gc, "collect", lambda *args: again.append("collect") or 0)
+    at.run()
+    assert again == []          # once per process, not on every rerun
