@@ -66,17 +66,21 @@ def csv_download(label: str, columns, *, what: str, variant: str, setup_name: st
 
 
 def compare_table(records: dict, labels: dict | None = None) -> pd.DataFrame:
-    """Rows of figures for A (and B, and B - A); None shows as "not reached"."""
+    """Rows of figures for A (and B, and B - A) as text.
+
+    None shows as "not reached"; B - A is blank where it has no meaning (texts, yes/no, or a
+    figure one of the runs did not reach).
+    """
     keys = list(next(iter(records.values())))
-    data = {}
-    for name, rec in records.items():
-        data[name] = [rec[k] for k in keys]
+    data = {name: [_fmt(rec[k]) for k in keys] for name, rec in records.items()}
     if len(records) == 2:
         a, b = records.values()
-        data["B - A"] = [(b[k] - a[k]) if isinstance(a[k], (int, float)) and isinstance(b[k], (int, float))
-                         and not isinstance(a[k], bool) else None for k in keys]
-    df = pd.DataFrame(data, index=[(labels or {}).get(k, k) for k in keys])
-    return df.apply(lambda col: col.map(_fmt))
+        data["B - A"] = [_fmt(b[k] - a[k]) if _number(a[k]) and _number(b[k]) else "" for k in keys]
+    return pd.DataFrame(data, index=[(labels or {}).get(k, k) for k in keys])
+
+
+def _number(x) -> bool:
+    return isinstance(x, (int, float, np.number)) and not isinstance(x, (bool, np.bool_))
 
 
 def table(data, *, fmt: str | None = None, hide_index: bool = False, labels: dict | None = None) -> None:
@@ -106,7 +110,10 @@ def _fmt(x, fmt: str = "{:.2f}") -> str:
     if isinstance(x, (bool, np.bool_)):
         return "yes" if x else "no"
     if isinstance(x, (float, np.floating)):
-        return fmt.format(x)
+        if not np.isfinite(x):
+            return ""                                        # never "nan" on screen
+        text = fmt.format(x)
+        return text[1:] if text.startswith("-") and float(text) == 0 else text   # no "-0.00"
     return str(x).replace("_", " ")
 
 

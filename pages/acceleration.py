@@ -17,7 +17,7 @@ k, v = state.kept, state.value
 
 # Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn below them.
 controls = st.container()
-left, right = st.columns([1, 3])
+left, right = st.columns([2, 5])
 variant = v("acc_variant", "corrected")
 gear = v("acc_gear", 1 if variant == "corrected" else 4)
 shown = v("acc_options", False)

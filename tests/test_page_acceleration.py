@@ -106,6 +106,9 @@ def test_overlay_b_and_metrics_difference():
     assert list(table.columns) == ["A", "B", "B - A"]
     m14 = compute_metrics(simulate_corrected(at.session_state["setup_A"]))
     assert float(table.loc["0-100 km/h (s)", "A"]) == pytest.approx(m14.time_0_100, abs=0.005)
+    assert table.loc["top speed limited by", "B - A"] == ""      # no difference of texts
+    assert table.loc["top speed gear", "B - A"] == "0"
+    assert not table.isin(["nan", "None", "-0.00"]).any().any()
     assert download(at, "acc_csv_B") != download(at, "acc_csv_A")
 
 
