@@ -15,7 +15,8 @@ page.header("Acceleration", "Full throttle from rest on a flat road. *Corrected*
 which = state.edit_target()
 k, v = state.kept, state.value
 
-# Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn below them.
+# Charts first (see motodyn_ui.page): the controls' values are read here; the controls are drawn after
+# the charts, into the container above them.
 controls = st.container()
 left, right = st.columns([2, 5])
 variant = v("acc_variant", "corrected")
