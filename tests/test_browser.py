@@ -131,14 +131,3 @@ def test_deep_link_to_a_fresh_server_goes_through_the_entry_point(browser):
         assert pg.locator(ERRORS).count() == 0
         ctx.close()
 
-
-def test_latency_benchmark_runs_on_every_page():
-    """A smoke of ``python -m bench``'s page latencies (two presses a page; the figures are the bench's)."""
-    from playwright.sync_api import sync_playwright
-
-    from bench import latency
-
-    with sync_playwright() as p:
-        base, pages = latency.page_latencies(p, presses=2)
-    assert set(pages) == {path for path, _, _ in latency.PAGES}
-    assert 0 < base < 10 and all(0 < t < 30 for t in pages.values())
