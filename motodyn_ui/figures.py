@@ -209,6 +209,8 @@ def acceleration_figure(runs: dict[str, AccelerationRun]) -> dict:
                                        line=dict(width=0), layer="below"))
     lay = _layout("Outputs of the rectilinear motion model (Figure 20)", 620,
                   (2, 3, tuple(p[1] for p in PANELS), 0.07, 0.14), shapes=shapes)
+    for title in lay["annotations"]:
+        title["font"] = dict(size=12)      # the thesis's load titles are wider than a panel at 14 px
     t_end = float(max(run.time[-1] for run in runs.values()))
     for i, (name, _, scale, (lo, hi)) in enumerate(PANELS, 1):
         late = np.concatenate([getattr(r, name)[r.time >= 0.5] * scale for r in runs.values()])

@@ -57,6 +57,7 @@ def test_acceleration_figure_layout_and_overlay():
     # Each column's two panels share one time axis, labelled once under the bottom panel.
     assert [fig.layout[f"xaxis{i or ''}"].matches for i in (0, 2, 3)] == ["x4", "x5", "x6"]
     assert fig.layout.xaxis2.showticklabels is False and fig.layout.xaxis5.title.text == "time (s)"
+    assert {a.font.size for a in fig.layout.annotations} == {12}    # the long load titles fit their panels
 
 
 def test_tyre_section_is_to_scale():
