@@ -5,11 +5,10 @@ import streamlit as st
 import motodyn_ui
 from motodyn_ui import state
 
-if "setup_A" not in st.session_state:
+if state.init():
     # Once per session: the browser keeps the page config across reruns, and each resend costs it a
     # title, favicon and layout update on every slider move.
     st.set_page_config(page_title="motodyn", page_icon=":material/two_wheeler:", layout="wide")
-state.init()
 
 pages = [
     st.Page("pages/home.py", title="Home", icon=":material/home:", default=True),

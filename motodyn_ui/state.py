@@ -27,10 +27,13 @@ def _key(which: str) -> str:
     return f"setup_{which}"
 
 
-def init() -> None:
-    """Create the session's setups once: from the URL if it carries valid ones, else the preset."""
+def init() -> bool:
+    """Create the session's setups once: from the URL if it carries valid ones, else the preset.
+
+    True on the session's first run, when they were created.
+    """
     if _key("A") in st.session_state:
-        return
+        return False
     for which in WHICH:
         st.session_state[_key(which)] = ducati_848()
         st.session_state[f"rev_{which}"] = 0
@@ -44,6 +47,7 @@ def init() -> None:
             st.session_state[_key(which)] = decode_setup(code)
         except ValidationError as exc:
             flash(f"The link's setup {which} was not loaded: {exc}")
+    return True
 
 
 def get(which: str) -> Setup:

@@ -13,10 +13,11 @@ page.header("Acceleration", "Full throttle from rest on a flat road. *Corrected*
                             "and wheelie limits, rev limiter, shifts and driveline losses; *as published* is the "
                             "thesis's Simulink model in one gear.")
 which = state.edit_target()
-k, v = state.kept, state.value
+v = state.value
 
 # Charts first (see motodyn_ui.page): the controls' values are read here; the controls are drawn after
 # the charts, into the container above them.
+# Each control below takes the key whose value (and default) was read, and kept, above.
 controls = st.container()
 left, right = st.columns([2, 5])
 variant = v("acc_variant", "corrected")
@@ -68,16 +69,15 @@ if computed:
             if pair:
                 page.chart(figures.two_gears_figure(pair), key="acc_fig21")
             st.caption("Figure 21 runs each setup in each gear without shifting; setup B is dashed.")
-        above.radio("Chart", VIEWS, horizontal=True, key=k("acc_view", VIEWS[0]), label_visibility="collapsed")
+        above.radio("Chart", VIEWS, horizontal=True, key="acc_view", label_visibility="collapsed")
         if view != VIEWS[0]:
-            above.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key=k("acc_gear2", 2))
+            above.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key="acc_gear2")
 
 with controls:
     c1, c2, c3, c4 = st.columns(4)
-    c1.radio("Model", ["corrected", "published"], key=k("acc_variant", "corrected"),
+    c1.radio("Model", ["corrected", "published"], key="acc_variant",
              format_func={"corrected": "corrected", "published": "as published"}.get)
-    c1.slider("Gear (start gear when shifting)", 1, len(state.get(which).transmission.gears),
-              key=k("acc_gear", 1 if variant == "corrected" else 4))
+    c1.slider("Gear (start gear when shifting)", 1, len(state.get(which).transmission.gears), key="acc_gear")
     with c2:
         state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="acc_front",
                     to_ui=int, to_si=int, min_value=12, max_value=18)
@@ -96,21 +96,21 @@ with controls:
         state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
                     min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
     # Drawn on demand: a dozen hidden widgets would still be redrawn on every slider move.
-    st.toggle("Launch and shift options (corrected model)", key=k("acc_options", False))
+    st.toggle("Launch and shift options (corrected model)", key="acc_options")
     if shown:
         o1, o2, o3 = st.columns(3)
-        o1.checkbox("Clutch-slip launch", key=k("acc_clutch", True))
-        o1.slider("Launch rpm", 3000, 10500, step=100, key=k("acc_launch", 8000), disabled=not clutch)
-        o1.checkbox("Rev limiter", key=k("acc_rev", True))
-        o1.checkbox("Driveline losses", key=k("acc_losses", True))
-        o2.checkbox("Shift up through the gears", key=k("acc_shift", True))
-        o2.checkbox("Shift at the best-thrust point", key=k("acc_best", True), disabled=not shifting)
-        o2.slider("Shift rpm", 6000, 11000, step=100, key=k("acc_shift_rpm", 10500), disabled=not shifting or best)
-        o2.slider("Shift time, s", 0.0, 0.5, step=0.01, key=k("acc_shift_time", 0.1))
-        o3.checkbox("Traction limit", key=k("acc_traction", True))
-        o3.slider("Friction coefficient μ", 0.3, 1.6, step=0.05, key=k("acc_mu", 1.2), disabled=not traction)
-        o3.checkbox("Rider keeps the front wheel down", key=k("acc_wheelie", True))
-        o3.checkbox("Loads consistent with f_w", key=k("acc_consistent", True))
+        o1.checkbox("Clutch-slip launch", key="acc_clutch")
+        o1.slider("Launch rpm", 3000, 10500, step=100, key="acc_launch", disabled=not clutch)
+        o1.checkbox("Rev limiter", key="acc_rev")
+        o1.checkbox("Driveline losses", key="acc_losses")
+        o2.checkbox("Shift up through the gears", key="acc_shift")
+        o2.checkbox("Shift at the best-thrust point", key="acc_best", disabled=not shifting)
+        o2.slider("Shift rpm", 6000, 11000, step=100, key="acc_shift_rpm", disabled=not shifting or best)
+        o2.slider("Shift time, s", 0.0, 0.5, step=0.01, key="acc_shift_time")
+        o3.checkbox("Traction limit", key="acc_traction")
+        o3.slider("Friction coefficient μ", 0.3, 1.6, step=0.05, key="acc_mu", disabled=not traction)
+        o3.checkbox("Rider keeps the front wheel down", key="acc_wheelie")
+        o3.checkbox("Loads consistent with f_w", key="acc_consistent")
 
 if computed:
     labels = {"top_speed_kmh": "top speed (km/h)", "top_speed_gear": "top speed gear",

@@ -17,6 +17,7 @@ deg = (lambda si: round(math.degrees(si), 2), math.radians)
 VIEWS = ["Figures 29 and 33: radius, speed and handlebar torque", "Figures 31 and 32: tyre forces and thrust"]
 
 # Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn above the charts.
+# Each of those controls takes the key whose value (and default) was read, and kept, here.
 controls, notes = st.container(), st.container()
 variant, roll, steer = v("turn_variant", "corrected"), v("turn_roll", 30.0), v("turn_steer", (1.3, 12.5))
 view = v("turn_view", VIEWS[0])
@@ -31,10 +32,10 @@ else:
 
 with controls:
     c1, c2, c3 = st.columns(3)
-    c1.radio("Model", ["corrected", "published"], key=k("turn_variant", "corrected"),
+    c1.radio("Model", ["corrected", "published"], key="turn_variant",
              format_func={"corrected": "corrected", "published": "as published"}.get)
-    c1.slider("Roll angle (deg)", 5.0, 75.0, step=0.5, key=k("turn_roll", 30.0))
-    c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key=k("turn_steer", (1.3, 12.5)))
+    c1.slider("Roll angle (deg)", 5.0, 75.0, step=0.5, key="turn_roll")
+    c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key="turn_steer")
     with c2:
         state.bound(st.slider, f"Caster angle, deg ({which})", "cornering.caster", key="turn_caster",
                     to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)
@@ -50,7 +51,7 @@ with notes:
             reasons = sorted(set(np.asarray(res.reason)[bad]))
             st.warning(f"Setup {lab}: {bad.sum()} of {bad.size} points have no steady turn and are left blank: "
                        + "; ".join(reasons))
-    st.radio("Charts", VIEWS, horizontal=True, key=k("turn_view", VIEWS[0]))
+    st.radio("Charts", VIEWS, horizontal=True, key="turn_view")
 for lab, res in results.items():
     page.csv_download(f"Download sweep {lab} (CSV)", turning_columns(res), what="cornering", variant=variant,
                       setup_name=state.get(lab).name, key=f"turn_csv_{lab}")

@@ -49,7 +49,7 @@ rows = [
 ]
 fig = figures.errata_torque_figure(np.degrees(steers), np.asarray(pub.torque)[0], np.asarray(cor.torque)[0], roll)
 page.chart(fig, key="err_fig")
-control.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key=state.kept("err_roll", 30.0))
+control.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key="err_roll")
 table.table(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
             .set_index("erratum"))
 
