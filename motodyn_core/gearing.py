@@ -1,7 +1,8 @@
 """Gearing analysis: speeds, thrust per gear, sprocket changes and sprocket grids.
 
 Built on the same driveline physics as :mod:`motodyn_core.rectilinear` (thesis
-Table 2: omega_engine = V / r * i_gear * i_primary * i_final).
+Table 2: omega_engine = V / r * i_gear * i_primary * i_final), on the consistent machine
+(:mod:`motodyn_core.machine`: the rolling radius is the rear tyre code's).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ValidationError
-from .rectilinear import (AccelerationOptions, _first_root, _forces, _omega_cap, _shift_speeds,
+from .rectilinear import (AccelerationOptions, _first_root, _forces, _omega_cap, _shift_speeds, _view,
                           simulate_corrected_batch, traction_threshold, wheelie_threshold)
 from .setup import Setup
 
@@ -43,7 +44,7 @@ def road_speed(setup: Setup, engine_speed) -> np.ndarray:
         Road speed. [m/s]
     """
     w = np.asarray(engine_speed, dtype=float)
-    r = _ratios(setup)
+    r = _ratios(_view(setup, "corrected"))
     return w[None, ...] / r.reshape((-1,) + (1,) * w.ndim)
 
 
@@ -90,6 +91,7 @@ def gearing_table(setup: Setup, options: AccelerationOptions | None = None) -> G
     the crossing of adjacent gears' thrust curves.
     """
     opts = options or AccelerationOptions()
+    setup = _view(setup, "corrected")
     tr = setup.transmission
     r = _ratios(setup)
     n = r.size
@@ -149,6 +151,7 @@ def thrust_curves(setup: Setup, speed, options: AccelerationOptions | None = Non
         Driveline losses and friction coefficient are taken from here.
     """
     opts = options or AccelerationOptions()
+    setup = _view(setup, "corrected")
     v = np.asarray(speed, dtype=float)
     if v.ndim != 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v <= 0):
         raise ValidationError("speeds must be a non-empty list of positive finite numbers", field="speed")

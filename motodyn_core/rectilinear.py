@@ -31,6 +31,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import ValidationError
+from .machine import rectilinear_body
 from .setup import RPM, Engine, Setup
 
 __all__ = ["AccelerationOptions", "AccelerationRun", "Metrics", "LIMITS", "VARIANTS",
@@ -54,6 +55,43 @@ _N_UNIFORM, _N_TAIL = 640, 320
 #: The geometric tail reaches this fraction of the phase's speed range from its end.
 _TAIL_END = 1e-10
 _N_SHIFT = 12
+
+
+@dataclass(frozen=True)
+class _Point:
+    """The vehicle as the rectilinear equations see it: shared data and one variant's body."""
+
+    wheelbase: float
+    drag_area: float
+    air_density: float
+    rolling_coefficient: float
+    gravity: float
+    mass: float
+    cg_height: float
+    cg_from_rear: float
+    rear_rolling_radius: float
+
+
+@dataclass(frozen=True)
+class _View:
+    """A setup seen by one variant: ``vehicle`` holds that variant's mass, centre and radius."""
+
+    name: str
+    vehicle: _Point
+    engine: Engine
+    transmission: object
+
+
+def _view(setup, variant: str) -> _View:
+    """The published variant reads the thesis's Table 5 values, the corrected one the consistent
+    machine (:func:`motodyn_core.machine.rectilinear_body`); nothing else differs."""
+    if isinstance(setup, _View):
+        return setup
+    v = setup.vehicle
+    body = rectilinear_body(setup, variant)
+    point = _Point(v.wheelbase, v.drag_area, v.air_density, v.rolling_coefficient, v.gravity,
+                   body.mass, body.cg_height, body.cg_from_rear, body.rolling_radius)
+    return _View(setup.name, point, setup.engine, setup.transmission)
 
 
 def engine_power(engine: Engine, omega, *, clamp: bool = False):
@@ -87,23 +125,26 @@ def engine_power(engine: Engine, omega, *, clamp: bool = False):
     return float(p) if p.ndim == 0 else p
 
 
-def wheelie_threshold(setup: Setup, *, consistent_loads: bool = True) -> float:
+def wheelie_threshold(setup: Setup, *, consistent_loads: bool = True, variant: str = "corrected") -> float:
     """Thrust above which the front load of Table 4 turns negative. [N]
 
-    S_w = m g (b + f h) / h, with f = f_w (consistent) or 0.01 (Table 4 as printed).
+    S_w = m g (b + f h) / h, with f = f_w (consistent) or 0.01 (Table 4 as printed); m, b, h
+    of the consistent machine (corrected) or of Table 5 (``variant="published"``).
     """
-    v = setup.vehicle
+    v = _view(setup, variant).vehicle
     f = v.rolling_coefficient if consistent_loads else _TABLE4_ROLLING
     return v.mass * v.gravity * (v.cg_from_rear + f * v.cg_height) / v.cg_height
 
 
-def traction_threshold(setup: Setup, friction_coefficient: float, *, consistent_loads: bool = True) -> float:
+def traction_threshold(setup: Setup, friction_coefficient: float, *, consistent_loads: bool = True,
+                       variant: str = "corrected") -> float:
     """Largest thrust the rear tyre transmits, S = mu N_r with N_r from the load balance. [N]
 
     N_r = m g (p - b - f h)/p + S h/p, so S <= mu m g (p - b - f h)/p / (1 - mu h/p); infinite
-    when mu h/p >= 1 (the front wheel lifts before the rear tyre slips).
+    when mu h/p >= 1 (the front wheel lifts before the rear tyre slips). m, b, h as in
+    :func:`wheelie_threshold`.
     """
-    v = setup.vehicle
+    v = _view(setup, variant).vehicle
     f = v.rolling_coefficient if consistent_loads else _TABLE4_ROLLING
     p, b, h, mu = v.wheelbase, v.cg_from_rear, v.cg_height, friction_coefficient
     if mu * h / p >= 1.0:
@@ -320,6 +361,7 @@ def simulate_published(setup: Setup, gear: int, *, duration: float = 30.0, time_
         With ``variant="published"``; ``limit`` is ``"power"`` or ``"drag_equilibrium"``.
     """
     _check_gear(setup, gear)
+    setup = _view(setup, "published")
     opts = AccelerationOptions.all_off(duration=duration, time_step=time_step, start_gear=gear)
     v, eng = setup.vehicle, setup.engine
     ratio = setup.transmission.overall_ratio(gear) / v.rear_rolling_radius
@@ -590,6 +632,7 @@ def simulate_corrected(setup: Setup, options: AccelerationOptions | None = None)
     """
     opts = options or AccelerationOptions()
     _check_options(setup, opts)
+    setup = _view(setup, "corrected")
     ph = _phases(setup, opts, np.array([setup.transmission.final_ratio]))
     t = _time_grid(opts.duration, opts.time_step)
     speed, gear, shifting, launching = _resample(ph, t, 0)
@@ -628,7 +671,7 @@ def simulate_corrected_batch(setup: Setup, front_sprockets, rear_sprockets,
                                   f"whole numbers {md['lo']} to {md['hi']}", field=f"transmission.{name}")
     shape = front.shape
     ratio = (rear.astype(float) / front.astype(float)).ravel()
-    ph = _phases(setup, opts, ratio)
+    ph = _phases(_view(setup, "corrected"), opts, ratio)
     t = _time_grid(opts.duration, opts.time_step)
     speeds = np.stack([np.interp(t, ph.t[i], ph.v[i], right=ph.terminal_speed[i])
                        for i in range(ratio.size)])

@@ -20,8 +20,8 @@ from typing import Any
 from .errors import ValidationError
 from .tyre import parse_tyre_code
 
-__all__ = ["Vehicle", "Engine", "Transmission", "Tyres", "Cornering", "Setup",
-           "RPM", "CV", "setup_from_json", "setup_to_json"]
+__all__ = ["Vehicle", "Published", "Engine", "Transmission", "Tyres", "Chassis", "Setup",
+           "RPM", "CV", "SETUP_VERSION", "migrate_setup_dict", "setup_from_json", "setup_to_json"]
 
 #: One revolution per minute in rad/s.
 RPM = 2.0 * math.pi / 60.0
@@ -141,25 +141,41 @@ def _exact_keys(section: str, data: Any, names: list[str]) -> None:
 
 @dataclass(frozen=True, kw_only=True)
 class Vehicle(_Params):
-    """Motorcycle and rider for rectilinear motion (thesis 1.2-1.5, Table 5)."""
+    """What both variants share: wheelbase, air, rolling resistance, gravity (thesis 1.2, Table 5).
+
+    The machine's mass, centre of gravity and wheel radii are not here: the corrected models
+    derive them from :class:`Chassis` and the tyres (:func:`motodyn_core.machine.mass_properties`),
+    the as-published ones read the thesis's chapter values in :class:`Published`.
+    """
 
     _section = "vehicle"
-    mass: float = _num("kg", 50.0, 1000.0, "Mass of motorcycle and rider")
     wheelbase: float = _num("m", 0.8, 2.5, "Wheelbase p")
-    cg_height: float = _num("m", 0.1, 1.5, "Height h of the centre of gravity")
-    cg_from_rear: float = _num("m", 0.0, 2.5, "Distance b of the centre of gravity ahead of the "
-                               "rear contact point", lo_open=True, hi_open=True)
     drag_area: float = _num("m^2", 0.05, 2.0, "Drag area C_D*A")
     air_density: float = _num("kg/m^3", 0.5, 1.5, "Air density rho")
     rolling_coefficient: float = _num("", 0.0, 0.1, "Rolling-resistance coefficient f_w")
-    rear_rolling_radius: float = _num("m", 0.15, 0.6, "Rolling radius of the rear tyre")
     gravity: float = _num("m/s^2", 9.0, 10.5, "Gravitational acceleration g")
 
-    def _check(self) -> None:
-        if self.cg_from_rear >= self.wheelbase:
-            self._fail("cg_from_rear", self.cg_from_rear, "m", f"(0, {self.wheelbase:g}) m",
-                       "the centre of gravity must lie between the wheel contacts "
-                       f"(wheelbase {self.wheelbase:g} m)")
+
+@dataclass(frozen=True, kw_only=True)
+class Published(_Params):
+    """The thesis's own chapter values, used by the as-published models only (docs/MODEL.md 1.1).
+
+    The thesis describes its motorcycle twice, inconsistently: chapter 1 (Table 5) a 260 kg
+    machine with its centre of gravity 0.461 m high and a 0.316 m rolling radius; chapter 2
+    (Table 9) a 217.5 kg rear frame and a 30.7 kg front frame, the rear frame's centre 0.616 m
+    high, wheels of 0.305 m. The as-published variants keep these numbers so that the thesis's
+    figures reproduce; the corrected variants never read them.
+    """
+
+    _section = "published"
+    mass: float = _num("kg", 50.0, 1000.0, "Mass of motorcycle and rider, as published (Table 5)")
+    cg_height: float = _num("m", 0.1, 1.5, "Height h of the centre of gravity, as published (Table 5)")
+    cg_from_rear: float = _num("m", 0.0, 2.5, "Distance b of the centre of gravity ahead of the "
+                               "rear contact point, as published (Table 5)", lo_open=True, hi_open=True)
+    rear_rolling_radius: float = _num("m", 0.15, 0.6, "Rolling radius of the rear tyre, as published "
+                                      "(Table 5)")
+    front_wheel_radius: float = _num("m", 0.15, 0.6, "Front wheel radius R_f of the published handlebar "
+                                     "torque (Table 9)")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -292,27 +308,34 @@ class Tyres(_Params):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Cornering(_Params):
-    """Steady-turning data (thesis 2.1.2, Table 9 and the listing of steadyturning.m).
+class Chassis(_Params):
+    """The machine as bodies: rear frame with rider, front frame, wheels (thesis Table 9).
 
-    Stiffnesses are force per radian (MODEL.md erratum 1). The wheelbase, air
-    density and drag area come from :class:`Vehicle`.
+    Table 9 is Sharp's (1971) standard machine (docs/MODEL.md 1.1). Every corrected model
+    derives the total mass and centre of gravity from these bodies, and the wheel radii from
+    the tyre codes (:func:`motodyn_core.machine.mass_properties`). Stiffnesses are force per
+    radian (docs/MODEL.md 5, erratum 1). The wheelbase, air density and drag area come from
+    :class:`Vehicle`.
     """
 
-    _section = "cornering"
+    _section = "chassis"
     trail: float = _num("m", 0.0, 0.3, "Trail a")
     caster: float = _num("rad", 0.0, math.radians(45.0), "Caster angle epsilon")
     steering_lock: float = _num("rad", math.radians(5.0), math.radians(60.0), "Steering lock")
     front_mass: float = _num("kg", 1.0, 100.0, "Front assembly mass M_f")
     front_cg_offset: float = _num("m", -0.2, 0.2, "Front assembly centre ahead of the steering axis e")
-    front_cg_height: float = _num("m", 0.0, 1.5, "Front assembly centre height h_f")
-    front_roll_inertia: float = _num("kg*m^2", 0.0, 20.0, "Front assembly I_xf")
-    front_yaw_inertia: float = _num("kg*m^2", 0.0, 20.0, "Front assembly I_zf")
-    steering_damping: float = _num("N*m*s/rad", 0.0, 100.0, "Steering damper c (no effect in steady state)")
-    front_wheel_radius: float = _num("m", 0.15, 0.6, "Front wheel radius R_f")
+    front_cg_height: float = _num("m", 0.0, 1.5, "Height h_f of the steering-axis point the front "
+                                  "assembly's centre is offset from")
+    front_roll_inertia: float = _num("kg*m^2", 0.0, 20.0, "Front assembly I_xf, about an axis "
+                                     "perpendicular to the steering axis")
+    front_yaw_inertia: float = _num("kg*m^2", 0.0, 20.0, "Front assembly I_zf, about the steering axis")
+    steering_damping: float = _num("N*m*s/rad", 0.0, 100.0, "Steering damper c (stability model; no "
+                                   "effect in steady state)")
     front_wheel_inertia: float = _num("kg*m^2", 0.0, 5.0, "Front wheel spin inertia I_wf")
     front_cornering_stiffness: float = _num("N/rad", 100.0, 1.0e6, "Front cornering stiffness K_lambda_f")
     front_camber_stiffness: float = _num("N/rad", 0.0, 1.0e6, "Front camber stiffness K_phi_f")
+    front_relaxation_length: float = _num("m", 0.0, 2.0, "Front tyre relaxation length sigma_f "
+                                          "(Sharp 1971: 0.8 ft)", lo_open=True)
     rear_mass: float = _num("kg", 30.0, 1000.0, "Rear assembly mass M_r (with rider)")
     rear_cg_from_rear: float = _num("m", 0.0, 2.5, "Rear assembly centre ahead of the rear contact b_r",
                                     lo_open=True, hi_open=True)
@@ -320,24 +343,36 @@ class Cornering(_Params):
     rear_roll_inertia: float = _num("kg*m^2", 0.0, 200.0, "Rear assembly I_xr")
     rear_yaw_inertia: float = _num("kg*m^2", 0.0, 200.0, "Rear assembly I_zr")
     rear_product_inertia: float = _num("kg*m^2", -50.0, 50.0, "Rear assembly product I_xz")
-    rear_wheel_radius: float = _num("m", 0.15, 0.6, "Rear wheel radius R_r")
-    rear_wheel_inertia: float = _num("kg*m^2", 0.0, 5.0, "Rear wheel spin inertia I_wr")
+    rear_wheel_inertia: float = _num("kg*m^2", 0.0, 5.0, "Rear wheel spin inertia I_wr (with the "
+                                     "engine's geared flywheel)")
     rear_cornering_stiffness: float = _num("N/rad", 100.0, 1.0e6, "Rear cornering stiffness K_lambda_r")
     rear_camber_stiffness: float = _num("N/rad", 0.0, 1.0e6, "Rear camber stiffness K_phi_r")
+    rear_relaxation_length: float = _num("m", 0.0, 2.0, "Rear tyre relaxation length sigma_r "
+                                         "(Sharp 1971: 0.8 ft)", lo_open=True)
 
-    @property
-    def fork_offset(self) -> float:
-        """Fork offset implied by trail and caster, d = R_f sin(eps) - a cos(eps) (MODEL.md 5.5). [m]"""
-        return self.front_wheel_radius * math.sin(self.caster) - self.trail * math.cos(self.caster)
+    def fork_offset(self, front_wheel_radius: float) -> float:
+        """Fork offset implied by trail and caster, d = R_f sin(eps) - a cos(eps) (MODEL.md 5.5). [m]
+
+        Parameters
+        ----------
+        front_wheel_radius : float
+            R_f. [m]
+        """
+        return front_wheel_radius * math.sin(self.caster) - self.trail * math.cos(self.caster)
 
 
-_SECTIONS = {"vehicle": Vehicle, "engine": Engine, "transmission": Transmission,
-             "tyres": Tyres, "cornering": Cornering}
+_SECTIONS = {"vehicle": Vehicle, "published": Published, "engine": Engine,
+             "transmission": Transmission, "tyres": Tyres, "chassis": Chassis}
+
+#: Version of the setup document that :meth:`Setup.to_dict` writes.
+SETUP_VERSION = 2
+#: Defaults of fields added since version 1, for documents that lack them (Sharp 1971, 0.8 ft).
+_V2_DEFAULTS = {"front_relaxation_length": 0.244, "rear_relaxation_length": 0.244}
 
 
 @dataclass(frozen=True, kw_only=True)
 class Setup:
-    """A whole motorcycle: the five sections and a name.
+    """A whole motorcycle: a name and six sections.
 
     Use :func:`motodyn_core.presets.ducati_848` for the thesis's machine and
     :func:`dataclasses.replace` for variants.
@@ -345,10 +380,11 @@ class Setup:
 
     name: str
     vehicle: Vehicle
+    published: Published
     engine: Engine
     transmission: Transmission
     tyres: Tyres
-    cornering: Cornering
+    chassis: Chassis
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not 0 < len(self.name) <= 80:
@@ -357,20 +393,35 @@ class Setup:
         for key, cls in _SECTIONS.items():
             if not isinstance(getattr(self, key), cls):
                 raise ValidationError(f"{key} must be a {cls.__name__}", field=key)
-        c, v = self.cornering, self.vehicle
-        if c.rear_cg_from_rear >= v.wheelbase:
-            raise ValidationError(
-                f"cornering.rear_cg_from_rear = {c.rear_cg_from_rear:g} m: the centre of gravity must "
-                f"lie between the wheel contacts; allowed (0, {v.wheelbase:g}) m",
-                field="cornering.rear_cg_from_rear", value=c.rear_cg_from_rear, unit="m",
-                allowed=f"(0, {v.wheelbase:g}) m")
+        p = self.vehicle.wheelbase
+        for name, b in (("chassis.rear_cg_from_rear", self.chassis.rear_cg_from_rear),
+                        ("published.cg_from_rear", self.published.cg_from_rear)):
+            if b >= p:
+                raise ValidationError(
+                    f"{name} = {b:g} m: the centre of gravity must lie between the wheel contacts; "
+                    f"allowed (0, {p:g}) m", field=name, value=b, unit="m", allowed=f"(0, {p:g}) m")
         t = self.section_radius
-        for name, h in (("vehicle.cg_height", v.cg_height), ("cornering.rear_cg_height", c.rear_cg_height)):
+        for name, h in (("published.cg_height", self.published.cg_height),
+                        ("chassis.rear_cg_height", self.chassis.rear_cg_height)):
             if h <= t:
                 raise ValidationError(
                     f"{name} = {h:g} m is not above the rear tyre's cross-section radius "
                     f"{t:g} m ({self.tyres.rear}); allowed above {t:g} m",
                     field=name, value=h, unit="m", allowed=f"above {t:g} m")
+        from .machine import mass_properties   # the machine module builds on this one
+        mp = mass_properties(self)
+        if not 0.0 < mp.cg_from_rear < p:
+            raise ValidationError(
+                f"the machine's centre of gravity lies {mp.cg_from_rear:.3f} m ahead of the rear "
+                f"contact, outside the wheelbase; move chassis.rear_cg_from_rear or the front "
+                f"assembly; allowed (0, {p:g}) m", field="chassis.rear_cg_from_rear",
+                value=self.chassis.rear_cg_from_rear, unit="m", allowed=f"(0, {p:g}) m")
+        if mp.cg_height <= t:
+            raise ValidationError(
+                f"the machine's centre of gravity is {mp.cg_height:.3f} m high, not above the rear "
+                f"tyre's cross-section radius {t:g} m; allowed above {t:g} m",
+                field="chassis.rear_cg_height", value=self.chassis.rear_cg_height, unit="m",
+                allowed=f"above {t:g} m")
 
     @property
     def section_radius(self) -> float:
@@ -378,17 +429,61 @@ class Setup:
         return parse_tyre_code(self.tyres.rear).section_radius
 
     def to_dict(self) -> dict:
-        """JSON-ready nested dict; :meth:`from_dict` inverts it exactly."""
-        out: dict[str, Any] = {"name": self.name}
+        """JSON-ready nested dict of the current version; :meth:`from_dict` inverts it exactly."""
+        out: dict[str, Any] = {"version": SETUP_VERSION, "name": self.name}
         out.update({k: getattr(self, k).to_dict() for k in _SECTIONS})
         return out
 
     @classmethod
     def from_dict(cls, data: Any) -> "Setup":
-        """Build and validate a setup; unknown or missing keys raise :class:`ValidationError`."""
-        _exact_keys("", data, ["name", *_SECTIONS])
+        """Build and validate a setup, migrating older documents (:func:`migrate_setup_dict`).
+
+        Unknown or missing keys raise :class:`ValidationError`.
+        """
+        data = migrate_setup_dict(data)
+        _exact_keys("", data, ["version", "name", *_SECTIONS])
         sections = {k: c.from_dict(data[k]) for k, c in _SECTIONS.items()}
         return cls(name=data["name"], **sections)
+
+
+def migrate_setup_dict(data: Any) -> Any:
+    """Bring a setup document to :data:`SETUP_VERSION`; documents of the current version pass as they are.
+
+    Version 1 (no ``"version"`` key; motodyn before the consistent machine) had the sections
+    ``vehicle`` (with mass, cg_height, cg_from_rear and rear_rolling_radius) and ``cornering``
+    (with front_wheel_radius and rear_wheel_radius). The migration (docs/MODEL.md 1.2):
+
+    - ``vehicle.mass``, ``cg_height``, ``cg_from_rear``, ``rear_rolling_radius`` and
+      ``cornering.front_wheel_radius`` move to ``published``: they were the thesis's chapter
+      values, and only the as-published models read them now;
+    - ``cornering`` becomes ``chassis``, without the wheel radii (the corrected models take the
+      tyre codes' radii) and with the tyre relaxation lengths added at 0.244 m;
+    - ``cornering.rear_wheel_radius`` is dropped: no model reads it any more.
+
+    Anything that is not a version-1 document of that shape is returned unchanged, for
+    :meth:`Setup.from_dict` to reject with its reason.
+    """
+    if not isinstance(data, dict) or "version" in data:
+        if isinstance(data, dict) and data.get("version") not in (None, SETUP_VERSION):
+            raise ValidationError(f"setup version {data.get('version')!r} is not known; allowed 1 "
+                                  f"(no version key) or {SETUP_VERSION}", field="version",
+                                  value=data.get("version"), allowed=f"1 or {SETUP_VERSION}")
+        return data
+    vehicle, cornering = data.get("vehicle"), data.get("cornering")
+    if not isinstance(vehicle, dict) or not isinstance(cornering, dict):
+        return data
+    moved = ("mass", "cg_height", "cg_from_rear", "rear_rolling_radius")
+    out = {k: v for k, v in data.items() if k not in ("vehicle", "cornering")}
+    out["version"] = SETUP_VERSION
+    out["vehicle"] = {k: v for k, v in vehicle.items() if k not in moved}
+    out["published"] = {k: vehicle[k] for k in moved if k in vehicle}
+    if "front_wheel_radius" in cornering:
+        out["published"]["front_wheel_radius"] = cornering["front_wheel_radius"]
+    chassis = {k: v for k, v in cornering.items() if k not in ("front_wheel_radius", "rear_wheel_radius")}
+    for k, v in _V2_DEFAULTS.items():
+        chassis.setdefault(k, v)
+    out["chassis"] = chassis
+    return out
 
 
 #: Largest setup document accepted (a real one is about 2 kB).

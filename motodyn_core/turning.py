@@ -31,6 +31,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from .errors import ValidationError
+from .machine import mass_properties
 from .setup import Setup
 
 __all__ = ["REASONS", "TurningResult", "turn_published", "turn_corrected", "turn", "turn_reference",
@@ -150,7 +151,7 @@ def _inputs(setup: Setup, roll, steer):
         raise ValidationError(f"{phi.size} points requested; allowed at most 4000000", field="roll/steer")
     status = np.zeros(phi.shape, dtype=np.int8)
     bad_roll = ~(np.isfinite(phi) & (phi > 0) & (phi < math.pi / 2))
-    bad_steer = ~(np.isfinite(delta) & (delta > 0) & (delta <= setup.cornering.steering_lock))
+    bad_steer = ~(np.isfinite(delta) & (delta > 0) & (delta <= setup.chassis.steering_lock))
     status[bad_steer] = _STEER
     status[bad_roll] = _ROLL
     ok = status == 0
@@ -194,7 +195,7 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
         Steering angle delta, in (0, steering lock]. [rad]
     """
     phi_in, delta_in, fi, L, ok, status = _inputs(setup, roll, steer)
-    c, v = setup.cornering, setup.vehicle
+    c, v = setup.chassis, setup.vehicle
     g, p, E, m, h, b = 9.8, v.wheelbase, c.caster, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
     lf = (1 - c.front_camber_stiffness) * fi / c.front_cornering_stiffness
     lr = (1 - c.rear_camber_stiffness) * fi / c.rear_cornering_stiffness
@@ -221,7 +222,7 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
     fsr = -m * yg * om2 - fsf * cA
     s = fsf * sA - m * xg * om2 + fa
     se = math.sin(E)
-    an = c.front_wheel_radius * cL * se / np.sqrt(1 - (sL * se) ** 2)
+    an = setup.published.front_wheel_radius * cL * se / np.sqrt(1 - (sL * se) ** 2)
     beta = np.arcsin(cL * sfi + cfi * sL * se)
     torque = -(fsf * np.cos(beta) - nf * np.sin(beta)) * an
     no_turn = ok & ~(np.isfinite(rcr) & (rcr > 0) & np.isfinite(torque))
@@ -253,7 +254,7 @@ def _state(setup: Setup, phi, kin, lam_f, lam_r):
     Radius from geometry (5.4), yaw rate from the roll balance with gyroscopics
     (5.6), F_sf from the yaw equation (5.2), F_sr from the Y equation.
     """
-    c, v = setup.cornering, setup.vehicle
+    c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
     g, p, m, h, b = v.gravity, v.wheelbase, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         rcr = p / (np.tan(kin - lam_f) * np.cos(lam_r) + np.sin(lam_r))
@@ -262,8 +263,8 @@ def _state(setup: Setup, phi, kin, lam_f, lam_r):
         xg, yg = b + xr, h * np.sin(phi) + yr
         rg = -yg
         r_front = np.hypot(p + xr, yr)
-        righting = np.cos(phi) * (m * h * rg + c.rear_wheel_inertia * rcr / c.rear_wheel_radius
-                                  + c.front_wheel_inertia * r_front / c.front_wheel_radius)
+        righting = np.cos(phi) * (m * h * rg + c.rear_wheel_inertia * rcr / mp.rear_wheel_radius
+                                  + c.front_wheel_inertia * r_front / mp.front_wheel_radius)
         omega2 = m * g * h * np.sin(phi) / righting
         speed2 = omega2 * rcr ** 2
         fa = 0.5 * v.air_density * v.drag_area * speed2
@@ -275,7 +276,7 @@ def _state(setup: Setup, phi, kin, lam_f, lam_r):
 
 def _residual(setup, phi, kin, beta, lam_f, lam_r):
     """Tyre-law residuals (K_lambda lambda + K_phi gamma - F_s) / (m g), and the state."""
-    c = setup.cornering
+    c = setup.chassis
     st = _state(setup, phi, kin, lam_f, lam_r)
     scale = c.rear_mass * setup.vehicle.gravity
     r1 = (c.front_cornering_stiffness * lam_f + c.front_camber_stiffness * beta - st["fsf"]) / scale
@@ -368,7 +369,7 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     shape = phi.shape
     phi, delta = phi.ravel(), delta.ravel()
     okf, statusf = ok.ravel().copy(), status.ravel().copy()
-    kin, beta = _kinematics(setup.cornering, phi, delta)
+    kin, beta = _kinematics(setup.chassis, phi, delta)
     lf, lr, done, iters = _newton(setup, phi, kin, beta, tol, max_iter)
     _, _, good, st = _residual(setup, phi, kin, beta, lf, lr)
     bad_radius = okf & ~(st["rcr"] > 0)
@@ -385,7 +386,7 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
 
 def _outputs(setup, phi, delta, kin, beta, lf, lr, st) -> dict:
     """Loads, thrust and the steering balance from a solved state (MODEL.md 5.3, 5.5, 5.7)."""
-    c, v = setup.cornering, setup.vehicle
+    c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
     g, p, m, h, b = v.gravity, v.wheelbase, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
     se, ce = math.sin(c.caster), math.cos(c.caster)
     with np.errstate(invalid="ignore", over="ignore"):
@@ -395,14 +396,14 @@ def _outputs(setup, phi, delta, kin, beta, lf, lr, st) -> dict:
         nf = (m * g * b - ixz * st["omega2"] + st["fa"] * zg) / p
         nr = m * g - nf
         thrust = st["fsf"] * np.sin(kin) - m * st["xg"] * st["omega2"] + st["fa"]
-        an = c.front_wheel_radius * (np.cos(phi) * np.cos(delta) * se - np.sin(phi) * np.sin(delta)) \
-            / np.cos(beta) - c.fork_offset
+        an = mp.front_wheel_radius * (np.cos(phi) * np.cos(delta) * se - np.sin(phi) * np.sin(delta)) \
+            / np.cos(beta) - c.fork_offset(mp.front_wheel_radius)
         tyre = (st["fsf"] * np.cos(beta) - nf * np.sin(beta)) * an
         # Front wheel spin axis (z up): the body y axis turned by delta about the steering axis, then rolled.
         sd, cd, sp, cp = np.sin(delta), np.cos(delta), np.sin(phi), np.cos(phi)
         n_x = -ce * sd
         n_y = cd * cp - se * sd * sp
-        spin = omega * st["r_front"] / c.front_wheel_radius
+        spin = omega * st["r_front"] / mp.front_wheel_radius
         gyro = c.front_wheel_inertia * spin * omega * (cp * cd * se - sp * sd)
         weight = -c.front_cg_offset * c.front_mass * g * np.sin(beta)
         # Front assembly centre: on the steering axis at height h_f, e ahead of it (body frame, z up).
@@ -429,7 +430,7 @@ def turn_reference(setup: Setup, roll: float, steer: float) -> TurningResult:
 
     phi = np.array([float(roll)])
     delta = np.array([float(steer)])
-    kin, beta = _kinematics(setup.cornering, phi, delta)
+    kin, beta = _kinematics(setup.chassis, phi, delta)
 
     def fun(x):
         r1, r2, _, _ = _residual(setup, phi, kin, beta, np.array([x[0]]), np.array([x[1]]))

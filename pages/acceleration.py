@@ -4,6 +4,7 @@ import dataclasses
 
 import streamlit as st
 
+from motodyn_core.machine import rectilinear_body
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import acceleration_columns, metrics_record
@@ -85,16 +86,26 @@ with controls:
                     to_ui=int, to_si=int, min_value=34, max_value=50)
         state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="acc_primary",
                     min_value=1.5, max_value=2.2, step=0.01)
+    # The corrected model's machine is the chassis's bodies; the published one keeps Table 5's point mass.
+    pub = variant == "published"
+    sec, sfx = ("published", "_pub") if pub else ("chassis", "")
     with c3:
-        state.bound(st.slider, f"Mass with rider, kg ({which})", "vehicle.mass", key="acc_mass",
+        state.bound(st.slider, f"{'Mass with rider (Table 5)' if pub else 'Rear frame with rider'}, kg ({which})",
+                    f"{sec}.{'mass' if pub else 'rear_mass'}", key="acc_mass" + sfx,
                     min_value=150.0, max_value=400.0, step=1.0)
         state.bound(st.slider, f"Drag area C_D*A, m² ({which})", "vehicle.drag_area", key="acc_cda",
                     min_value=0.15, max_value=0.8, step=0.01)
     with c4:
-        state.bound(st.slider, f"CG height, m ({which})", "vehicle.cg_height", key="acc_cgh",
+        state.bound(st.slider, f"{'CG height (Table 5)' if pub else 'Rear frame CG height'}, m ({which})",
+                    f"{sec}.{'cg_height' if pub else 'rear_cg_height'}", key="acc_cgh" + sfx,
                     min_value=0.3, max_value=0.8, step=0.005, format="%.3f")
-        state.bound(st.slider, f"CG ahead of rear contact, m ({which})", "vehicle.cg_from_rear", key="acc_cgb",
+        state.bound(st.slider, f"{'CG' if pub else 'Rear frame CG'} ahead of rear contact, m ({which})",
+                    f"{sec}.{'cg_from_rear' if pub else 'rear_cg_from_rear'}", key="acc_cgb" + sfx,
                     min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
+    body = rectilinear_body(state.get(which), variant)
+    st.caption(f"Setup {which} as the {'as-published' if pub else 'corrected'} model sees it ({body.source}): "
+               f"{body.mass:.1f} kg, centre of gravity {body.cg_height:.3f} m high and {body.cg_from_rear:.3f} m "
+               f"ahead of the rear contact, rolling radius {body.rolling_radius:.4f} m.")
     # Drawn on demand: a dozen hidden widgets would still be redrawn on every slider move.
     st.toggle("Launch and shift options (corrected model)", key="acc_options")
     if shown:

@@ -6,6 +6,7 @@ import numpy as np
 import streamlit as st
 
 from motodyn_core.tables import turning_columns
+from motodyn_core import mass_properties
 from motodyn_core.turning import combined_cg_offset, roll_angle
 from motodyn_ui import cached, figures, page, state
 
@@ -37,12 +38,12 @@ with controls:
     c1.slider("Roll angle (deg)", 5.0, 75.0, step=0.5, key="turn_roll")
     c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key="turn_steer")
     with c2:
-        state.bound(st.slider, f"Caster angle, deg ({which})", "cornering.caster", key="turn_caster",
+        state.bound(st.slider, f"Caster angle, deg ({which})", "chassis.caster", key="turn_caster",
                     to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)
     with c3:
-        state.bound(st.slider, f"Trail, m ({which})", "cornering.trail", key="turn_trail",
+        state.bound(st.slider, f"Trail, m ({which})", "chassis.trail", key="turn_trail",
                     min_value=0.05, max_value=0.15, step=0.001, format="%.3f")
-        state.bound(st.slider, f"CG height, m ({which})", "cornering.rear_cg_height", key="turn_cgh",
+        state.bound(st.slider, f"Rear frame CG height h_r, m ({which})", "chassis.rear_cg_height", key="turn_cgh",
                     min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
 with notes:
     for lab, res in results.items():
@@ -69,7 +70,7 @@ if rolls:
 
 st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
 s = state.get("A")
-h = s.cornering.rear_cg_height
+h = mass_properties(s).cg_height
 q1, q2 = st.columns(2)
 ideal = np.radians(np.linspace(0, 55, 56))
 curves = {f"{w} mm tyre, h = {h:.3f} m": roll_angle(ideal, cg_height=h, section_radius=w / 2000)
@@ -83,6 +84,6 @@ with q2:
     shift = st.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
     styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
     rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
-                                    cg_offset=combined_cg_offset(s.cornering.rear_mass, rider, y))
+                                    cg_offset=combined_cg_offset(mass_properties(s).mass, rider, y))
                    for name, y in styles.items()}
     page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")

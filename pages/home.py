@@ -2,6 +2,7 @@
 
 import streamlit as st
 
+from motodyn_core import mass_properties
 from motodyn_core.setup import RPM
 from motodyn_ui import page, state
 
@@ -16,10 +17,12 @@ st.markdown(
 cols = st.columns(2)
 for col, which in zip(cols, state.WHICH):
     s = state.get(which)
+    mp = mass_properties(s)
     tr = s.transmission
     col.subheader(f"Setup {which}: {s.name}")
     col.markdown(
-        f"- mass {s.vehicle.mass:.0f} kg, wheelbase {s.vehicle.wheelbase:.3f} m, CG {s.vehicle.cg_height:.3f} m high\n"
+        f"- mass {mp.mass:.1f} kg with rider, wheelbase {s.vehicle.wheelbase:.3f} m, centre of gravity "
+        f"{mp.cg_height:.3f} m high and {mp.cg_from_rear:.3f} m ahead of the rear contact\n"
         f"- sprockets {tr.front_sprocket}/{tr.rear_sprocket}, primary {tr.primary_ratio:.2f}, "
         f"{len(tr.gears)} gears, rev limit {s.engine.rev_limit / RPM:.0f} rpm\n"
         f"- tyres {s.tyres.front} / {s.tyres.rear}")

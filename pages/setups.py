@@ -13,10 +13,10 @@ page.header("Setups A and B", "Edit every value of either setup. Changes are val
                               "change leaves the setup as it was. The page's address always carries both setups.")
 
 # Display conversions for fields whose SI unit people do not use (rad -> deg, rad/s -> rpm).
-SHOWN = {"cornering.caster": ("deg", math.degrees, math.radians),
-         "cornering.steering_lock": ("deg", math.degrees, math.radians),
+SHOWN = {"chassis.caster": ("deg", math.degrees, math.radians),
+         "chassis.steering_lock": ("deg", math.degrees, math.radians),
          "engine.rev_limit": ("rpm", lambda w: w / RPM, lambda r: r * RPM)}
-SECTIONS = ("vehicle", "transmission", "cornering", "engine")
+SECTIONS = ("vehicle", "chassis", "transmission", "engine", "published")
 
 
 def number_fields(section_obj):

@@ -21,22 +21,21 @@ with left:
                          index=["section width W (mm)", "sidewall height (mm)", "rim diameter (mm)",
                                 "overall diameter (mm)", "radius (mm)", "cross-section radius t (mm)"])
     st.table(table.style.format("{:.1f}"))
-    st.metric("Rolling radius for the acceleration model", f"{tyre.radius:.4f} m")
+    st.metric("Rolling radius (corrected models)", f"{tyre.radius:.4f} m")
     page.csv_download("Download dimensions (CSV)", {k: [v] for k, v in {"code": code, **mm}.items()},
                       what="tyre", variant="tire-m", setup_name=code, key="tyre_csv")
-    st.caption("Apply as the rear tyre: the radius becomes the rolling radius of the acceleration model and "
-               "t the cross-section radius of the cornering model's roll angle.")
+    st.caption("Apply as the rear tyre: the corrected models take its radius as the rear wheel's rolling "
+               "radius and t as the cross-section radius of the roll angle (the as-published models keep the "
+               "thesis's 0.316 m).")
     for which in state.WHICH:
         if st.button(f"Apply to setup {which}", key=f"tyre_apply_{which}"):
             s = state.get(which)
             try:
-                new = dataclasses.replace(
-                    s, tyres=dataclasses.replace(s.tyres, rear=code),
-                    vehicle=dataclasses.replace(s.vehicle, rear_rolling_radius=tyre.radius))
+                new = dataclasses.replace(s, tyres=dataclasses.replace(s.tyres, rear=code))
             except ValidationError as exc:
                 st.error(f"Setup {which} unchanged: {exc}")
             else:
                 state.put(which, new)
-                st.success(f"Setup {which}: rear tyre {code}, rolling radius {tyre.radius:.4f} m.")
+                st.success(f"Setup {which}: rear tyre {code}, rolling radius {tyre.radius:.4f} m (corrected models).")
 with right:
     page.chart(figures.tyre_section_figure(tyre, code), key="tyre_fig")

@@ -109,7 +109,7 @@ def test_roll_angle_rejects_cg_below_tyre():
 
 # ---------------------------------------------------------------- the setups form, every field
 
-FORM_FIELDS = [(sec, f.name) for sec in ("vehicle", "transmission", "cornering", "engine")
+FORM_FIELDS = [(sec, f.name) for sec in ("vehicle", "chassis", "transmission", "engine", "published")
                for f in dataclasses.fields(getattr(ducati_848(), sec)) if "unit" in f.metadata]
 
 

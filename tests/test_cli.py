@@ -35,13 +35,13 @@ def test_tyre_json(capsys):
 
 def test_setup_prints_default_and_reads_file(capsys, tmp_path):
     code, out, _ = run(capsys, "setup")
-    assert code == 0 and json.loads(out)["vehicle"]["mass"] == 260.0
+    assert code == 0 and json.loads(out)["published"]["mass"] == 260.0
     f = tmp_path / "s.json"
     d = json.loads(out)
-    d["vehicle"]["mass"] = 200.0
+    d["published"]["mass"] = 200.0
     f.write_text(json.dumps(d))
     code, out, _ = run(capsys, "setup", "--setup", str(f))
-    assert json.loads(out)["vehicle"]["mass"] == 200.0
+    assert json.loads(out)["published"]["mass"] == 200.0
 
 
 def test_accel_csv_columns_and_numbers(capsys):
@@ -75,7 +75,7 @@ def test_accel_flags_switch_extensions(capsys):
 def test_gearing_csv(capsys):
     _, out, _ = run(capsys, "gearing")
     r = rows(out)
-    assert len(r) == 6 and float(r[5]["speed_kmh_at_10000_rpm"]) == pytest.approx(259.84, abs=0.01)
+    assert len(r) == 6 and float(r[5]["speed_kmh_at_10000_rpm"]) == pytest.approx(258.94, abs=0.01)
 
 
 def test_turn_csv(capsys):

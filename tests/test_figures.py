@@ -103,7 +103,9 @@ def test_heatmap_labels_unreached_cells():
 def test_acceleration_sliders_never_plot_nan(front, rear, primary, mass, cda, cgh, cgb, gear, variant, launch, mu,
                                              shift_time, flags):
     s = dataclasses.replace(
-        S, vehicle=dataclasses.replace(S.vehicle, mass=mass, drag_area=cda, cg_height=cgh, cg_from_rear=cgb),
+        S, vehicle=dataclasses.replace(S.vehicle, drag_area=cda),
+        published=dataclasses.replace(S.published, mass=mass, cg_height=cgh, cg_from_rear=cgb),
+        chassis=dataclasses.replace(S.chassis, rear_mass=mass, rear_cg_height=cgh, rear_cg_from_rear=cgb),
         transmission=dataclasses.replace(S.transmission, front_sprocket=front, rear_sprocket=rear,
                                          primary_ratio=primary))
     opts = AccelerationOptions(clutch_launch=flags[0], launch_speed=launch * 2 * math.pi / 60, shifting=flags[1],
@@ -128,7 +130,7 @@ def test_acceleration_sliders_never_plot_nan(front, rear, primary, mass, cda, cg
 @given(roll=hst.floats(5, 75), lo=hst.floats(0.5, 29.0), width=hst.floats(0.1, 29.5), caster=hst.floats(18, 35),
        trail=hst.floats(0.05, 0.15), cgh=hst.floats(0.4, 0.9), variant=hst.sampled_from(["corrected", "published"]))
 def test_cornering_sliders_plot_numbers_or_gaps_with_reasons(roll, lo, width, caster, trail, cgh, variant):
-    s = dataclasses.replace(S, cornering=dataclasses.replace(S.cornering, caster=math.radians(caster), trail=trail,
+    s = dataclasses.replace(S, chassis=dataclasses.replace(S.chassis, caster=math.radians(caster), trail=trail,
                                                              rear_cg_height=cgh))
     steer = np.radians(np.linspace(lo, min(lo + width, 30.0), 120))
     model = turn_corrected if variant == "corrected" else turn_published

@@ -3,18 +3,20 @@
 import numpy as np
 import pytest
 
-from motodyn_core import RPM, ValidationError, ducati_848
+from motodyn_core import RPM, ValidationError, ducati_848, mass_properties
 from motodyn_core.gearing import gearing_table, road_speed, sprocket_change, sprocket_grid, thrust_curves
 from motodyn_core.rectilinear import AccelerationOptions, compute_metrics, simulate_corrected
 
 SETUP = ducati_848()
+R = 0.3149   # rolling radius of the consistent machine: the 180/55 ZR17 rear tyre (tire.m, Figure 4)
 
 
 def test_road_speed_per_gear_by_hand():
     v = road_speed(SETUP, np.array([5000, 10000]) * RPM)
     assert v.shape == (6, 2)
-    # 6th at 10000 rpm: 1047.2 rad/s * 0.316 m / (23/24 * 1.84 * 2.6) = 72.18 m/s.
-    assert v[5, 1] == pytest.approx(10000 * RPM * 0.316 / (23 / 24 * 1.84 * 2.6))
+    # 6th at 10000 rpm: 1047.2 rad/s * 0.3149 m / (23/24 * 1.84 * 2.6) = 71.93 m/s.
+    assert v[5, 1] == pytest.approx(10000 * RPM * R / (23 / 24 * 1.84 * 2.6))
+    assert v[5, 1] == pytest.approx(71.927, abs=1e-3)
     assert v[:, 0] == pytest.approx(v[:, 1] / 2)
 
 
@@ -27,7 +29,7 @@ def test_gearing_table_figures():
     assert list(g.rev_limited) == [True, True, True, True, False, False]
     assert np.all(g.top_speed <= g.speed_at_rev_limit * (1 + 1e-12))
     # The rpm after a shift at speed V is V times the next gear's ratio; drops shrink up the box.
-    assert g.engine_speed_after_shift[0] == pytest.approx(g.shift_speed[0] * g.overall_ratio[1] / 0.316)
+    assert g.engine_speed_after_shift[0] == pytest.approx(g.shift_speed[0] * g.overall_ratio[1] / R)
     assert np.all(np.diff(g.engine_speed_drop[:-1]) < 0) and g.engine_speed_drop[-1] == 0
     # 1 -> 2 at the 11000 rpm limit lands at 11000 * ratio2 / ratio1 rpm.
     assert g.engine_speed_after_shift[0] / RPM == pytest.approx(11000 * (30 / 17) / (37 / 15))
@@ -54,13 +56,15 @@ def test_thrust_curves_and_best_shift_points():
     assert c.thrust.shape == (6, 300)
     # Lower gears pull harder at the same (low) speed.
     assert np.all(np.diff(c.thrust[:, 10]) < 0)
-    assert c.wheelie_limit == pytest.approx(260 * 9.8 * (0.48 + 0.02 * 0.461) / 0.461)
+    mp = mass_properties(SETUP)
+    assert c.wheelie_limit == pytest.approx(mp.mass * 9.8 * (mp.cg_from_rear + 0.02 * mp.cg_height) / mp.cg_height)
+    assert c.wheelie_limit == pytest.approx(2421.2, abs=0.1)
     # At each best shift speed the next gear pulls at least as hard.
     for k, vs in enumerate(c.shift_speed):
         i = np.searchsorted(v, vs)
-        if vs < SETUP.engine.rev_limit / (SETUP.transmission.overall_ratio(k + 1) / 0.316) * 0.999:
+        if vs < SETUP.engine.rev_limit / (SETUP.transmission.overall_ratio(k + 1) / R) * 0.999:
             assert c.thrust[k + 1, i] >= c.thrust[k, i] * 0.99
-    assert c.resistance[0] == pytest.approx(0.5 * 1.167 * 0.35 * 25 + 0.02 * 260 * 9.8)
+    assert c.resistance[0] == pytest.approx(0.5 * 1.167 * 0.35 * 25 + 0.02 * 248.2 * 9.8)
     with pytest.raises(ValidationError):
         thrust_curves(SETUP, [0, 10])
 

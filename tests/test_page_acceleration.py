@@ -64,9 +64,9 @@ def test_sprocket_slider_changes_chart_and_matches_core():
 
 
 @pytest.mark.parametrize("key, value, path", [
-    ("acc_mass.A", 300.0, ("vehicle", "mass")), ("acc_cda.A", 0.5, ("vehicle", "drag_area")),
-    ("acc_rear.A", 42, ("transmission", "rear_sprocket")), ("acc_cgh.A", 0.6, ("vehicle", "cg_height")),
-    ("acc_primary.A", 1.9, ("transmission", "primary_ratio")), ("acc_cgb.A", 0.7, ("vehicle", "cg_from_rear")),
+    ("acc_mass.A", 300.0, ("chassis", "rear_mass")), ("acc_cda.A", 0.5, ("vehicle", "drag_area")),
+    ("acc_rear.A", 42, ("transmission", "rear_sprocket")), ("acc_cgh.A", 0.6, ("chassis", "rear_cg_height")),
+    ("acc_primary.A", 1.9, ("transmission", "primary_ratio")), ("acc_cgb.A", 0.7, ("chassis", "rear_cg_from_rear")),
 ])
 def test_each_setup_slider_reaches_the_setup_and_the_chart(key, value, path):
     at = app(PAGE)

@@ -63,7 +63,7 @@ def test_caster_slider_reaches_setup():
     at = app("pages/cornering.py")
     at.slider(key="turn_caster.A").set_value(24.0).run()
     no_exception(at)
-    assert np.degrees(at.session_state["setup_A"].cornering.caster) == pytest.approx(24.0)
+    assert np.degrees(at.session_state["setup_A"].chassis.caster) == pytest.approx(24.0)
 
 
 def test_overlay_b():

@@ -19,7 +19,7 @@ def test_defaults_render_all_parts():
     ref = gearing_table(ducati_848())
     table = at.dataframe[0].value.set_index("gear")
     assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(ref.speed_at_10000_rpm[5] * 3.6)
-    assert round(table.loc[6, "speed_kmh_at_10000_rpm"], 2) == 259.84
+    assert round(table.loc[6, "speed_kmh_at_10000_rpm"], 2) == 258.94
     assert table["rev_limited"].dtype == bool
     change = at.dataframe[1].value
     assert change.loc["front -1", "rear +0"] == pytest.approx(100 * (15 / 14 - 1))

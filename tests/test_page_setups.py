@@ -10,20 +10,20 @@ from tests.conftest import app, download, no_exception
 def test_form_apply_valid_and_invalid():
     at = app("pages/setups.py")
     no_exception(at)
-    at.number_input(key="set_A.vehicle.mass").set_value(200.0)
+    at.number_input(key="set_A.published.mass").set_value(200.0)
     at.button[0].click().run()   # the form's submit button (first on the page: setup A's form)
     no_exception(at)
-    assert at.session_state["setup_A"].vehicle.mass == 200.0
-    at.number_input(key="set_A.vehicle.mass").set_value(20.0)
+    assert at.session_state["setup_A"].published.mass == 200.0
+    at.number_input(key="set_A.published.mass").set_value(20.0)
     at.button[0].click().run()
     no_exception(at)
-    assert any("vehicle.mass = 20 kg is out of range" in e.value for e in at.error)
-    assert at.session_state["setup_A"].vehicle.mass == 200.0
+    assert any("published.mass = 20 kg is out of range" in e.value for e in at.error)
+    assert at.session_state["setup_A"].published.mass == 200.0
 
 
 def test_form_shows_degrees_and_rpm():
     at = app("pages/setups.py")
-    assert at.number_input(key="set_A.cornering.caster").value == pytest.approx(27.0)
+    assert at.number_input(key="set_A.chassis.caster").value == pytest.approx(27.0)
     assert at.number_input(key="set_A.engine.rev_limit").value == pytest.approx(11000.0)
     assert at.text_input(key="set_A.curve").value == "0:10, 5000:50, 10000:140, 11000:120"
     at.text_input(key="set_A.curve").set_value("0:10, 6000:60, 5000:140")
@@ -42,15 +42,15 @@ def test_download_json_round_trips():
 
 def test_copy_and_reset_buttons():
     at = app("pages/setups.py")
-    at.number_input(key="set_A.vehicle.mass").set_value(222.0)
+    at.number_input(key="set_A.published.mass").set_value(222.0)
     at.button[0].click().run()
     at.button(key="copy_B").click().run()
-    assert at.session_state["setup_B"].vehicle.mass == 222.0
+    assert at.session_state["setup_B"].published.mass == 222.0
     at.button(key="reset_A").click().run()
     no_exception(at)
     assert at.session_state["setup_A"] == ducati_848()
     # The form shows the reset value: widgets resync when the setup changes elsewhere.
-    assert at.number_input(key="set_A.vehicle.mass").value == 260.0
+    assert at.number_input(key="set_A.published.mass").value == 260.0
 
 
 def test_link_encodes_both_setups_and_is_read_back():

@@ -2,7 +2,7 @@
 
 import pytest
 
-from motodyn_core import parse_tyre_code
+from motodyn_core import mass_properties, parse_tyre_code
 from tests.conftest import app, chart, download, no_exception
 
 
@@ -54,6 +54,7 @@ def test_apply_to_setup_b():
     no_exception(at)
     b = at.session_state["setup_B"]
     assert b.tyres.rear == "190/50 ZR17"
-    assert b.vehicle.rear_rolling_radius == pytest.approx(parse_tyre_code("190/50-17").radius)
+    assert mass_properties(b).rear_wheel_radius == pytest.approx(parse_tyre_code("190/50-17").radius)
+    assert b.published.rear_rolling_radius == 0.316   # the thesis's Table 5 value stays
     assert b.section_radius == pytest.approx(0.095)
     assert at.session_state["setup_A"].tyres.rear == "180/55 ZR17"

@@ -8,13 +8,15 @@ import pytest
 from hypothesis import given, settings
 import hypothesis.strategies as hst
 
-from motodyn_core import RPM, ValidationError, ducati_848
+from motodyn_core import RPM, ValidationError, ducati_848, mass_properties
 from motodyn_core.rectilinear import (LIMITS, AccelerationOptions, compute_metrics, engine_power,
                                       simulate, simulate_corrected, simulate_corrected_batch,
                                       simulate_published, traction_threshold, wheelie_threshold)
 
 SETUP = ducati_848()
-MG = 260 * 9.8
+MG = 260 * 9.8                 # Table 5's machine: the published variant
+MP = mass_properties(SETUP)    # the consistent machine: the corrected variant
+MG_C = MP.mass * 9.8
 
 
 @pytest.fixture(scope="module")
@@ -50,16 +52,22 @@ def test_road_speed_at_10000_rpm_by_hand(pub):
 
 def test_wheelie_threshold_table_4():
     # S > m g (b + 0.01 h) / h with Table 5's numbers.
-    assert wheelie_threshold(SETUP, consistent_loads=False) == pytest.approx(MG * (0.48 + 0.00461) / 0.461)
-    assert wheelie_threshold(SETUP, consistent_loads=False) == pytest.approx(2678.5, abs=0.1)
+    pub = wheelie_threshold(SETUP, consistent_loads=False, variant="published")
+    assert pub == pytest.approx(MG * (0.48 + 0.00461) / 0.461)
+    assert pub == pytest.approx(2678.5, abs=0.1)
+    # The consistent machine: 248.2 kg, centre 0.598 m high, 0.583 m ahead (docs/MODEL.md 1.1).
+    assert wheelie_threshold(SETUP) == pytest.approx(248.2 * 9.8 * (0.58347 + 0.02 * 0.59818) / 0.59818,
+                                                     rel=1e-4)
 
 
 def test_traction_threshold_by_hand():
     # S = mu N_r, N_r = m g (p - b - f h)/p + S h/p with Table 5's numbers and f = 0.02.
     n_r0 = MG * (1.414 - 0.480 - 0.02 * 0.461) / 1.414
-    assert traction_threshold(SETUP, 1.2) == pytest.approx(1.2 * n_r0 / (1 - 1.2 * 0.461 / 1.414))
-    assert traction_threshold(SETUP, 1.2) == pytest.approx(3284.9, abs=0.1)
-    assert traction_threshold(SETUP, 1.414 / 0.461) == math.inf
+    pub = traction_threshold(SETUP, 1.2, variant="published")
+    assert pub == pytest.approx(1.2 * n_r0 / (1 - 1.2 * 0.461 / 1.414))
+    assert pub == pytest.approx(3284.9, abs=0.1)
+    assert traction_threshold(SETUP, 1.414 / 0.461, variant="published") == math.inf
+    assert traction_threshold(SETUP, 1.414 / MP.cg_height) == math.inf
 
 
 def test_outputs_finite_from_the_singular_start(pub):
@@ -102,8 +110,9 @@ def test_engine_force_exceeds_drag_by_rolling_resistance_at_equilibrium(pub):
 
 
 def test_loads_sum_to_weight_at_every_instant(pub, corr):
-    for run in (*pub.values(), corr):
+    for run in pub.values():
         assert np.allclose(run.front_load + run.rear_load, MG, rtol=0, atol=1e-6)
+    assert np.allclose(corr.front_load + corr.rear_load, MG_C, rtol=0, atol=1e-6)
 
 
 def test_motion_equation_holds(pub):
@@ -132,10 +141,14 @@ def test_published_converged_under_halved_tolerance():
         assert np.max(np.abs(a.speed - b.speed)) < 1e-5
 
 
-def test_extensions_off_agree_with_published_after_one_second(pub):
+def test_extensions_off_agree_with_published_after_one_second():
+    """With every extension off the corrected code is the published model, once both see one machine."""
+    same = dataclasses.replace(SETUP, published=dataclasses.replace(
+        SETUP.published, mass=MP.mass, cg_height=MP.cg_height, cg_from_rear=MP.cg_from_rear,
+        rear_rolling_radius=MP.rear_wheel_radius))
     for gear in (2, 4):
-        ref = pub[gear]
-        run = simulate_corrected(SETUP, AccelerationOptions.all_off(start_gear=gear))
+        ref = simulate_published(same, gear)
+        run = simulate_corrected(same, AccelerationOptions.all_off(start_gear=gear))
         late = ref.time >= 1.0
         assert np.max(np.abs(run.speed[late] / ref.speed[late] - 1)) < 1e-3
         assert np.max(np.abs(run.front_load[late] - ref.front_load[late])) < 2.0
@@ -202,7 +215,8 @@ def test_rev_limited_top_speed_in_a_single_gear():
     run = simulate_corrected(SETUP, AccelerationOptions(shifting=False, start_gear=2))
     m = compute_metrics(run)
     assert m.top_speed_limit == "rev_limiter"
-    assert m.top_speed == pytest.approx(SETUP.engine.rev_limit / (SETUP.transmission.overall_ratio(2) / 0.316))
+    assert m.top_speed == pytest.approx(SETUP.engine.rev_limit / (SETUP.transmission.overall_ratio(2)
+                                                                  / MP.rear_wheel_radius))
     assert run.limit[-1] == "rev_limiter" and run.acceleration[-1] == 0
 
 
@@ -272,14 +286,14 @@ def test_deterministic():
 @given(front=hst.integers(12, 18), rear=hst.integers(34, 50), mass=hst.floats(150, 400),
        mu=hst.floats(0.3, 1.6), shift=hst.booleans(), wheelie=hst.booleans(), clutch=hst.booleans())
 def test_runs_over_slider_ranges_are_finite_and_physical(front, rear, mass, mu, shift, wheelie, clutch):
-    s = dataclasses.replace(SETUP, vehicle=dataclasses.replace(SETUP.vehicle, mass=mass),
+    s = dataclasses.replace(SETUP, chassis=dataclasses.replace(SETUP.chassis, rear_mass=mass),
                             transmission=dataclasses.replace(SETUP.transmission, front_sprocket=front,
                                                              rear_sprocket=rear))
     run = simulate_corrected(s, AccelerationOptions(friction_coefficient=mu, shifting=shift,
                                                     wheelie_limit=wheelie, clutch_launch=clutch))
     for name in ("speed", "acceleration", "engine_force", "front_load", "engine_speed"):
         assert np.all(np.isfinite(getattr(run, name))), name
-    assert np.allclose(run.front_load + run.rear_load, mass * 9.8)
+    assert np.allclose(run.front_load + run.rear_load, (mass + 30.7) * 9.8)
     assert np.all(run.engine_force <= mu * run.rear_load + 1e-6)
     if wheelie:
         assert run.front_load.min() > -1e-6

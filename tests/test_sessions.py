@@ -38,7 +38,7 @@ def rss_mb(pid: int) -> float:
 
 def session_setup(i: int):
     s = ducati_848()
-    return dataclasses.replace(s, name=f"session {i}", vehicle=dataclasses.replace(s.vehicle, mass=200.0 + 15 * i))
+    return dataclasses.replace(s, name=f"session {i}", chassis=dataclasses.replace(s.chassis, rear_mass=200.0 + 15 * i))
 
 
 def expected_max_kmh(i: int, front: int) -> float:

@@ -1,4 +1,4 @@
-"""Setups as data: preset values, validation, JSON round trip (issue 2)."""
+"""Setups as data: preset values, validation, JSON round trip, migration of version-1 files."""
 
 import dataclasses
 import json
@@ -8,15 +8,21 @@ import pytest
 from hypothesis import given, settings
 import hypothesis.strategies as hst
 
+from pathlib import Path
+
 from motodyn_core import CV, RPM, Setup, ValidationError, ducati_848, setup_from_json, setup_to_json
 from motodyn_core.presets import DUCATI_848
 
+V1_FILE = Path(__file__).parent / "data" / "setup_v1.json"
+
 
 def test_preset_matches_table_5():
-    v = ducati_848().vehicle
-    assert (v.rear_rolling_radius, v.air_density, v.drag_area, v.mass) == (0.316, 1.167, 0.35, 260.0)
-    assert (v.wheelbase, v.cg_height, v.cg_from_rear) == (1.414, 0.461, 0.480)
+    s = ducati_848()
+    v, q = s.vehicle, s.published
+    assert (q.rear_rolling_radius, v.air_density, v.drag_area, q.mass) == (0.316, 1.167, 0.35, 260.0)
+    assert (v.wheelbase, q.cg_height, q.cg_from_rear) == (1.414, 0.461, 0.480)
     assert v.rolling_coefficient == 0.02
+    assert q.front_wheel_radius == 0.305   # Table 9, the published handlebar torque's R_f
 
 
 def test_preset_matches_figure_12_and_table_1():
@@ -30,18 +36,20 @@ def test_preset_matches_figure_12_and_table_1():
 
 
 def test_preset_matches_table_9():
-    c = ducati_848().cornering
+    c = ducati_848().chassis
     assert math.degrees(c.caster) == pytest.approx(27.0)
     assert (c.trail, c.front_mass, c.front_cg_offset, c.front_cg_height) == (0.116, 30.7, 0.024, 0.461)
     assert (c.front_roll_inertia, c.front_yaw_inertia, c.steering_damping) == (1.23, 0.44, 6.8)
-    assert (c.front_wheel_radius, c.front_wheel_inertia) == (0.305, 0.72)
+    assert c.front_wheel_inertia == 0.72
     assert (c.front_cornering_stiffness, c.front_camber_stiffness) == (11200, 940)
     assert (c.rear_mass, c.rear_cg_from_rear, c.rear_cg_height) == (217.5, 0.480, 0.616)
     assert (c.rear_roll_inertia, c.rear_yaw_inertia, c.rear_product_inertia) == (31.2, 21.08, 1.74)
-    assert (c.rear_wheel_radius, c.rear_wheel_inertia) == (0.305, 1.05)
+    assert c.rear_wheel_inertia == 1.05
     assert (c.rear_cornering_stiffness, c.rear_camber_stiffness) == (15800, 1320)
-    # MODEL.md 5.5: trail and caster imply a fork offset of 0.0351 m.
-    assert c.fork_offset == pytest.approx(0.0351, abs=1e-4)
+    # MODEL.md 5.5: trail and caster imply a fork offset of 0.0351 m with Table 9's R_f = 0.305 m.
+    assert c.fork_offset(0.305) == pytest.approx(0.0351, abs=1e-4)
+    # Sharp 1971's relaxation length, 0.8 ft (the thesis has none).
+    assert (c.front_relaxation_length, c.rear_relaxation_length) == (0.244, 0.244)
 
 
 def test_overall_ratio_first_gear():
@@ -56,15 +64,18 @@ def _with(path, value):
 
 
 @pytest.mark.parametrize("path, value, words", [
-    ("vehicle.mass", 0.26, r"vehicle.mass = 0.26 kg is out of range: allowed \[50, 1000\] kg"),
-    ("vehicle.mass", 260000, "vehicle.mass = 260000 kg"),
-    ("vehicle.mass", -1, "out of range"),
-    ("vehicle.mass", "heavy", "must be a number"),
-    ("vehicle.mass", True, "must be a number"),
-    ("vehicle.mass", None, "must be a number"),
-    ("vehicle.cg_from_rear", 1.5, "between the wheel contacts"),
-    ("vehicle.cg_from_rear", 0.0, "out of range"),
-    ("vehicle.cg_height", 0.05, "out of range"),
+    ("published.mass", 0.26, r"published.mass = 0.26 kg is out of range: allowed \[50, 1000\] kg"),
+    ("published.mass", 260000, "published.mass = 260000 kg"),
+    ("published.mass", -1, "out of range"),
+    ("published.mass", "heavy", "must be a number"),
+    ("published.mass", True, "must be a number"),
+    ("published.mass", None, "must be a number"),
+    ("published.cg_from_rear", 1.5, "between the wheel contacts"),
+    ("published.cg_from_rear", 0.0, "out of range"),
+    ("published.cg_height", 0.05, "out of range"),
+    ("chassis.rear_cg_from_rear", 1.5, "between the wheel contacts"),
+    ("chassis.front_relaxation_length", 0.0, r"front_relaxation_length = 0 m is out of range: allowed \(0, 2\] m"),
+    ("vehicle.wheelbase", 0.5, "wheelbase = 0.5 m is out of range"),
     ("vehicle.drag_area", math.inf, "not a finite number"),
     ("transmission.front_sprocket", 0, "front_sprocket = 0 teeth is out of range"),
     ("transmission.front_sprocket", 15.5, "whole number"),
@@ -78,8 +89,8 @@ def _with(path, value):
     ("engine.powers", [1000, 2000], "one power per engine speed"),
     ("engine.rev_limit", 0, "rev_limit = 0"),
     ("tyres.rear", "180/55", "tyres.rear: tyre code"),
-    ("cornering.front_cornering_stiffness", -11200, "front_cornering_stiffness = -11200 N/rad"),
-    ("cornering.rear_mass", -217.5, "rear_mass"),
+    ("chassis.front_cornering_stiffness", -11200, "front_cornering_stiffness = -11200 N/rad"),
+    ("chassis.rear_mass", -217.5, "rear_mass"),
 ])
 def test_bad_values_name_field_value_unit_range(path, value, words):
     with pytest.raises(ValidationError, match=words) as info:
@@ -88,9 +99,9 @@ def test_bad_values_name_field_value_unit_range(path, value, words):
 
 
 def test_cg_below_tyre_section_radius_rejected():
-    d = _with("vehicle.cg_height", 0.12)
+    d = _with("published.cg_height", 0.12)
     d["tyres"]["rear"] = "300/35-18"   # t = 0.15 m
-    with pytest.raises(ValidationError, match="vehicle.cg_height = 0.12 m is not above the rear tyre's "
+    with pytest.raises(ValidationError, match="published.cg_height = 0.12 m is not above the rear tyre's "
                                               "cross-section radius 0.15 m"):
         Setup.from_dict(d)
 
@@ -98,8 +109,8 @@ def test_cg_below_tyre_section_radius_rejected():
 def test_unknown_and_missing_keys_are_named():
     d = json.loads(json.dumps(DUCATI_848))
     d["vehicle"]["colour"] = "red"
-    del d["vehicle"]["mass"]
-    with pytest.raises(ValidationError, match="unknown key.*vehicle.colour.*missing key.*vehicle.mass"):
+    del d["vehicle"]["gravity"]
+    with pytest.raises(ValidationError, match="unknown key.*vehicle.colour.*missing key.*vehicle.gravity"):
         Setup.from_dict(d)
     d = json.loads(json.dumps(DUCATI_848))
     d["extra"] = 1
@@ -110,11 +121,11 @@ def test_unknown_and_missing_keys_are_named():
 def test_frozen():
     s = ducati_848()
     with pytest.raises(dataclasses.FrozenInstanceError):
-        s.vehicle.mass = 1.0
+        s.published.mass = 1.0
 
 
 def test_replace_revalidates():
-    v = ducati_848().vehicle
+    v = ducati_848().published
     assert dataclasses.replace(v, mass=200.0).mass == 200.0
     with pytest.raises(ValidationError):
         dataclasses.replace(v, mass=10.0)
@@ -137,12 +148,13 @@ _finite = dict(allow_nan=False, allow_infinity=False)
 def setups(draw):
     d = json.loads(json.dumps(DUCATI_848))
     wb = draw(hst.floats(0.9, 2.4, **_finite))
-    d["vehicle"].update(mass=draw(hst.floats(50, 1000, **_finite)), wheelbase=wb,
-                        cg_from_rear=draw(hst.floats(0.05, 0.95, **_finite)) * wb,
-                        cg_height=draw(hst.floats(0.2, 1.5, **_finite)),
-                        drag_area=draw(hst.floats(0.05, 2.0, **_finite)))
-    d["cornering"]["rear_cg_from_rear"] = draw(hst.floats(0.05, 0.95, **_finite)) * wb
-    d["cornering"]["caster"] = draw(hst.floats(0.0, 0.7, **_finite))
+    d["vehicle"].update(wheelbase=wb, drag_area=draw(hst.floats(0.05, 2.0, **_finite)))
+    d["published"].update(mass=draw(hst.floats(50, 1000, **_finite)),
+                          cg_from_rear=draw(hst.floats(0.05, 0.95, **_finite)) * wb,
+                          cg_height=draw(hst.floats(0.2, 1.5, **_finite)))
+    d["chassis"]["rear_cg_from_rear"] = draw(hst.floats(0.05, 0.5, **_finite)) * wb
+    d["chassis"]["caster"] = draw(hst.floats(0.0, 0.7, **_finite))
+    d["chassis"]["front_relaxation_length"] = draw(hst.floats(0.01, 2.0, **_finite))
     d["transmission"]["front_sprocket"] = draw(hst.integers(8, 30))
     d["transmission"]["rear_sprocket"] = draw(hst.integers(20, 80))
     n = draw(hst.integers(2, 8))
@@ -183,10 +195,60 @@ def test_loader_fuzz_returns_setup_or_validation_error(value):
                                for k in DUCATI_848[sec])),
        hst.one_of(hst.none(), hst.booleans(), hst.text(max_size=5), hst.floats(),
                   hst.integers(-10**6, 10**6), hst.lists(hst.integers(), max_size=3)))
-def test_fuzz_one_field_of_a_real_setup(path, value):
+def test_fuzz_one_field_accepts_exactly_what_lies_in_its_range(path, value):
+    """A changed number is accepted exactly when it is a finite number inside its field's declared range
+    (and the cross-field checks hold); what is accepted is stored as given."""
+    sec, name = path.split(".")
     d = _with(path, value)
     try:
         s = Setup.from_dict(d)
-    except ValidationError:
+    except ValidationError as exc:
+        assert exc.field is not None and exc.field.split(".")[0] in (sec, "chassis", "published", "tyres",
+                                                                      "engine", "transmission", "vehicle")
         return
+    stored = getattr(getattr(s, sec), name)
+    md = next((f.metadata for f in dataclasses.fields(getattr(s, sec)) if f.name == name), {})
+    if "unit" in md:
+        assert not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
+        lo_ok = value > md["lo"] if md["lo_open"] else value >= md["lo"]
+        hi_ok = value < md["hi"] if md["hi_open"] else value <= md["hi"]
+        assert lo_ok and hi_ok
+        assert stored == value
     assert setup_from_json(setup_to_json(s)) == s
+
+
+def test_version_1_file_loads_by_the_stated_migration():
+    """A file written before the consistent machine (no version key, "cornering" section) loads: the
+    thesis's chapter values move to "published", "cornering" becomes "chassis" without wheel radii
+    (the tyres give them) and with the relaxation lengths at 0.244 m (docs/MODEL.md 1.2)."""
+    old = json.loads(V1_FILE.read_text())
+    s = setup_from_json(V1_FILE.read_bytes())
+    assert s.name == "Ducati 848 saved by motodyn 0.1"
+    assert (s.published.mass, s.published.cg_height, s.published.cg_from_rear) == (260.0, 0.461, 0.48)
+    assert s.published.rear_rolling_radius == 0.316
+    assert s.published.front_wheel_radius == old["cornering"]["front_wheel_radius"] == 0.305
+    for k, val in old["cornering"].items():
+        if k.endswith("wheel_radius"):
+            assert not hasattr(s.chassis, k)
+        else:
+            assert getattr(s.chassis, k) == val
+    assert s.chassis.front_relaxation_length == s.chassis.rear_relaxation_length == 0.244
+    # The migrated file is the shipped preset in every number.
+    assert dataclasses.replace(s, name=ducati_848().name) == ducati_848()
+    text = setup_to_json(s)
+    assert json.loads(text)["version"] == 2 and "cornering" not in json.loads(text)
+    assert setup_from_json(text) == s
+
+
+def test_unknown_version_rejected():
+    d = json.loads(json.dumps(DUCATI_848))
+    d["version"] = 3
+    with pytest.raises(ValidationError, match="setup version 3 is not known"):
+        Setup.from_dict(d)
+
+
+def test_version_1_errors_still_name_the_field():
+    old = json.loads(V1_FILE.read_text())
+    old["vehicle"]["mass"] = 10.0
+    with pytest.raises(ValidationError, match=r"published.mass = 10 kg is out of range"):
+        Setup.from_dict(old)

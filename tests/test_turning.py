@@ -14,7 +14,7 @@ from motodyn_core.turning import (REASONS, combined_cg_offset, ideal_roll, roll_
                                   turn_corrected, turn_published, turn_reference)
 
 S = ducati_848()
-C = S.cornering
+C = S.chassis
 M, G, P, H, B = 217.5, 9.8, 1.414, 0.616, 0.480
 D30 = math.radians(30)
 
@@ -102,7 +102,7 @@ def _table6_residuals(r):
     phi = r.roll
     ixz = M * xg * zg + 1.74 * np.cos(phi)
     r_front = np.hypot(P + xr, yr)
-    gyro = np.cos(phi) * (1.05 * r.radius / 0.305 + 0.72 * r_front / 0.305)
+    gyro = np.cos(phi) * (1.05 * r.radius / 0.3149 + 0.72 * r_front / 0.2999)   # tyre-code radii
     beta = np.arcsin(np.cos(r.steer) * np.sin(phi) + np.cos(phi) * np.sin(r.steer) * math.sin(C.caster))
     return {
         "X": r.thrust - r.front_lateral * np.sin(D) + M * xg * om2 - r.drag,
