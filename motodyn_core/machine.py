@@ -1,6 +1,6 @@
 """One machine behind every corrected model: mass, centre of gravity and wheel radii from the bodies.
 
-The thesis describes its Ducati 848 twice (docs/MODEL.md 1.1): chapter 1 as a 260 kg point
+The thesis describes its Ducati 848 twice (docs/MODEL.md 7.1): chapter 1 as a 260 kg point
 with its centre of gravity 0.461 m high on 0.316 m wheels, chapter 2 (Table 9, Sharp's 1971
 standard machine) as a 217.5 kg rear frame with rider and a 30.7 kg front frame on 0.305 m
 wheels. The corrected models all use the second description, completed here: the total mass
@@ -23,7 +23,7 @@ __all__ = ["MassProperties", "mass_properties", "front_frame_centre", "RigidBody
 
 @dataclass(frozen=True)
 class MassProperties:
-    """The consistent machine of a setup (docs/MODEL.md 1.1), SI.
+    """The consistent machine of a setup (docs/MODEL.md 7.1), SI.
 
     Attributes
     ----------
@@ -96,7 +96,7 @@ def front_frame_centre(chassis, wheelbase: float, steer=0.0):
 
 
 def mass_properties(setup) -> MassProperties:
-    """The consistent machine of ``setup``: totals from the rear and front frames (docs/MODEL.md 1.1).
+    """The consistent machine of ``setup``: totals from the rear and front frames (docs/MODEL.md 7.1).
 
     Parameters
     ----------

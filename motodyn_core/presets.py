@@ -5,7 +5,7 @@ Figure 12 (rectilinear inputs and transmission) and Table 9 with the listing of
 steadyturning.m (the bodies). Tyre codes are the 848's stock sizes; their radii are the
 corrected models' wheel radii. The chapter values that only the as-published models use
 (Table 5's mass, centre of gravity and rolling radius, Table 9's wheel radius) are in
-``"published"`` (docs/MODEL.md 1.1). Values the
+``"published"`` (docs/MODEL.md 7.1). Values the
 thesis does not give are marked ``# motodyn default`` with the reason.
 """
 

@@ -158,7 +158,7 @@ class Vehicle(_Params):
 
 @dataclass(frozen=True, kw_only=True)
 class Published(_Params):
-    """The thesis's own chapter values, used by the as-published models only (docs/MODEL.md 1.1).
+    """The thesis's own chapter values, used by the as-published models only (docs/MODEL.md 7.1).
 
     The thesis describes its motorcycle twice, inconsistently: chapter 1 (Table 5) a 260 kg
     machine with its centre of gravity 0.461 m high and a 0.316 m rolling radius; chapter 2
@@ -311,7 +311,7 @@ class Tyres(_Params):
 class Chassis(_Params):
     """The machine as bodies: rear frame with rider, front frame, wheels (thesis Table 9).
 
-    Table 9 is Sharp's (1971) standard machine (docs/MODEL.md 1.1). Every corrected model
+    Table 9 is Sharp's (1971) standard machine (docs/MODEL.md 7.1). Every corrected model
     derives the total mass and centre of gravity from these bodies, and the wheel radii from
     the tyre codes (:func:`motodyn_core.machine.mass_properties`). Stiffnesses are force per
     radian (docs/MODEL.md 5, erratum 1). The wheelbase, air density and drag area come from
@@ -451,7 +451,7 @@ def migrate_setup_dict(data: Any) -> Any:
 
     Version 1 (no ``"version"`` key; motodyn before the consistent machine) had the sections
     ``vehicle`` (with mass, cg_height, cg_from_rear and rear_rolling_radius) and ``cornering``
-    (with front_wheel_radius and rear_wheel_radius). The migration (docs/MODEL.md 1.2):
+    (with front_wheel_radius and rear_wheel_radius). The migration (docs/MODEL.md 7.2):
 
     - ``vehicle.mass``, ``cg_height``, ``cg_from_rear``, ``rear_rolling_radius`` and
       ``cornering.front_wheel_radius`` move to ``published``: they were the thesis's chapter

@@ -55,7 +55,7 @@ def test_wheelie_threshold_table_4():
     pub = wheelie_threshold(SETUP, consistent_loads=False, variant="published")
     assert pub == pytest.approx(MG * (0.48 + 0.00461) / 0.461)
     assert pub == pytest.approx(2678.5, abs=0.1)
-    # The consistent machine: 248.2 kg, centre 0.598 m high, 0.583 m ahead (docs/MODEL.md 1.1).
+    # The consistent machine: 248.2 kg, centre 0.598 m high, 0.583 m ahead (docs/MODEL.md 7.1).
     assert wheelie_threshold(SETUP) == pytest.approx(248.2 * 9.8 * (0.58347 + 0.02 * 0.59818) / 0.59818,
                                                      rel=1e-4)
 

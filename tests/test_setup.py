@@ -220,7 +220,7 @@ def test_fuzz_one_field_accepts_exactly_what_lies_in_its_range(path, value):
 def test_version_1_file_loads_by_the_stated_migration():
     """A file written before the consistent machine (no version key, "cornering" section) loads: the
     thesis's chapter values move to "published", "cornering" becomes "chassis" without wheel radii
-    (the tyres give them) and with the relaxation lengths at 0.244 m (docs/MODEL.md 1.2)."""
+    (the tyres give them) and with the relaxation lengths at 0.244 m (docs/MODEL.md 7.2)."""
     old = json.loads(V1_FILE.read_text())
     s = setup_from_json(V1_FILE.read_bytes())
     assert s.name == "Ducati 848 saved by motodyn 0.1"
