@@ -84,15 +84,15 @@ def bench_import(repeats: int) -> None:
 def bench_browser(presses: int) -> None:
     from playwright.sync_api import sync_playwright
 
-    from bench.latency import cold_start, page_latencies
+    from bench.latency import cold_start, settle_latencies
 
     with sync_playwright() as p:
         start = cold_start(p)
         record("cold start: streamlit run to first page rendered", f"{start:.1f} s", "reported", True)
-        base, pages = page_latencies(p, presses)
-        record("latency of the baseline page (slider + text)", f"{base * 1e3:.0f} ms", "reference", True)
-        for name, lat in pages.items():
-            record(f"latency of {name} / baseline", f"{lat / base:.2f} ({lat * 1e3:.0f} ms)", "<= 2.5",
+        base, sliders = settle_latencies(p, presses)
+        record("baseline page (slider + text): press to page at rest", f"{base * 1e3:.0f} ms", "reference", True)
+        for (page, label), lat in sliders.items():
+            record(f"{page}: {label[:38]} / baseline", f"{lat / base:.2f} ({lat * 1e3:.0f} ms)", "<= 2.5",
                    lat / base <= 2.5)
 
 
@@ -108,7 +108,7 @@ def main(argv=None) -> int:
     bench_acceleration(repeats)
     bench_import(3 if args.quick else 7)
     if not args.no_browser:
-        bench_browser(8 if args.quick else 20)
+        bench_browser(4 if args.quick else 12)
     failed = [r for r in RESULTS if not r[3]]
     print(f"{len(RESULTS) - len(failed)} passed, {len(failed)} failed")
     return 1 if failed else 0

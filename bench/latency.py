@@ -1,4 +1,11 @@
-"""Page latency in a real browser: key press on a slider until the last chart has re-rendered."""
+"""Page latency in a real browser: a key press on a slider until the page stops changing.
+
+What a user waits for is the page at rest, not the first chart redrawn: after the press, every DOM
+change anywhere in the document is time-stamped, and the latency is the time of the last change
+before the page stayed quiet (no change for ``QUIET_MS``, the script idle, nothing stale). Every
+slider of every page is measured, against the same measure on a baseline page (one slider, one
+line of text), alternately before and after the pages because the machine's load drifts.
+"""
 
 from __future__ import annotations
 
@@ -8,74 +15,83 @@ import sys
 import time
 import urllib.request
 
-from tests.browser import ARGS, LAST_REDRAW_JS, MARK_JS, REDRAWN_JS, free_port, require_chromium, settle, streamlit_server
+from bench.browser import ARGS, free_port, require_chromium, settle, streamlit_server
 
-# Baseline page: stamps the time just before the key press and keeps the time of the last DOM change
-# in its text, the moment the text finished re-rendering.
+#: How long the page must stay unchanged to count as at rest. [ms]
+QUIET_MS = 600
+
+# Stamps the press time and, from then on, the time of every DOM change in the whole document.
 ARM_JS = """() => {
-  const root = document.querySelector('[data-testid="stMain"]') || document.body;
-  window.__last = 0; window.__t0 = performance.now();
+  window.__t0 = performance.now(); window.__last = 0;
   if (window.__obs) window.__obs.disconnect();
-  window.__obs = new MutationObserver((records) => {
-    if (records.some(r => (r.target.nodeType === 1 ? r.target : r.target.parentElement)
-                           ?.closest('[data-testid="stMarkdown"]'))) window.__last = performance.now();
-  });
-  window.__obs.observe(root, {subtree: true, childList: true, attributes: true, characterData: true});
+  window.__obs = new MutationObserver(() => { window.__last = performance.now(); });
+  window.__obs.observe(document.body, {subtree: true, childList: true, attributes: true, characterData: true});
 }"""
-READ_JS = "() => { window.__obs.disconnect(); return window.__last - window.__t0; }"
-T0_JS = "() => { window.__t0 = performance.now(); }"
+# Resolves with (last change - press) once the page has been at rest for `quiet` ms.
+REST_JS = """([quiet, timeout]) => new Promise((resolve, reject) => {
+  const tick = () => {
+    const now = performance.now();
+    const busy = document.querySelector('[data-testid="stStatusWidget"]') ||
+                 document.querySelector('[data-stale="true"]');
+    if (window.__last > 0 && !busy && now - window.__last >= quiet) {
+      window.__obs.disconnect(); resolve(window.__last - window.__t0);
+    } else if (now - window.__t0 > timeout) { window.__obs.disconnect(); reject(new Error('never at rest')); }
+    else setTimeout(tick, 10);
+  };
+  tick();
+})"""
+SLIDERS_JS = """() => Array.from(document.querySelectorAll('[data-testid="stMain"] input[type="range"]'))
+  .filter(e => !e.disabled).map(e => e.getAttribute('aria-label'))"""
 
-#: (page path, slider label, charts on the page) measured against the baseline.
-PAGES = [("acceleration", "Front sprocket (A)", 1), ("gearing", "Rear sprocket (A)", 2),
-         ("cornering", "Roll angle (deg)", 4), ("errata", "Roll angle (deg)", 1)]
+#: Pages measured (path, charts to wait for on arrival).
+PAGES = [("acceleration", 1), ("gearing", 1), ("cornering", 1), ("errata", 1)]
 
 
-def _measure(page, label: str, presses: int, charts: bool) -> float:
-    """Median seconds from a key press on the slider to the end of the last redraw.
-
-    On chart pages the end is the latest ``data-rendered-at`` stamp among the charts
-    redrawn by the press (motodyn_ui.plot stamps it when ``Plotly.react`` has finished),
-    read once the page has been quiet for half a second.
-    """
+def _rest_after_presses(page, label: str, presses: int) -> float:
+    """Median seconds from a key press on the slider ``label`` until the page is at rest."""
     sl = page.locator(f'input[type="range"][aria-label="{label}"]').first
     out = []
     for i in range(presses):
         sl.focus()
-        if charts:
-            page.evaluate(MARK_JS)
-            page.evaluate(T0_JS)
-        else:
-            page.evaluate(ARM_JS)
-        sl.press("ArrowLeft" if i % 2 == 0 else "ArrowRight")
-        page.wait_for_function(REDRAWN_JS if charts else "() => window.__last > 0", timeout=60000)
-        settle(page, quiet_ms=500)
-        end = page.evaluate(LAST_REDRAW_JS) - page.evaluate("() => window.__t0") if charts else page.evaluate(READ_JS)
-        out.append(end / 1000)
+        settle(page, quiet_ms=200)
+        # A press at the end of the range changes nothing: step inwards there, else alternate.
+        value, lo, hi = (float(sl.get_attribute(a) or 0) for a in ("value", "min", "max"))
+        key = "ArrowRight" if value <= lo else "ArrowLeft" if value >= hi else \
+            ("ArrowLeft" if i % 2 == 0 else "ArrowRight")
+        page.evaluate(ARM_JS)
+        sl.press(key)
+        out.append(page.evaluate(REST_JS, [QUIET_MS, 60000]) / 1000)
     return statistics.median(out)
 
 
-def page_latencies(p, presses: int):
-    """Median latency of the baseline page and of each page [s], measured in one run."""
+def settle_latencies(p, presses: int, pages=None):
+    """Median time to rest of the baseline page and of every slider of every page [s], in one run.
+
+    Returns
+    -------
+    (float, dict)
+        The baseline's latency, and ``{(page, slider label): latency}``.
+    """
     browser = p.chromium.launch(executable_path=require_chromium(), args=ARGS, headless=True)
     try:
-        ctx = browser.new_context(viewport={"width": 1500, "height": 1100})
-        page = ctx.new_page()
+        page = browser.new_context(viewport={"width": 1500, "height": 1100}).new_page()
         results = {}
         with streamlit_server("bench/empty_page.py") as (base_url, _), streamlit_server() as (url, _):
             def baseline():
                 page.goto(base_url)
                 page.wait_for_selector('input[type="range"]')
                 settle(page)
-                return _measure(page, "Baseline slider", presses, charts=False)
+                return _rest_after_presses(page, "Baseline slider", presses)
 
             base = [baseline()]
-            for path, label, n in PAGES:
+            for path, charts in pages or PAGES:
                 page.goto(f"{url}/{path}")
-                page.wait_for_function(f"document.querySelectorAll('.js-plotly-plot').length >= {n}",
+                page.wait_for_function(f"document.querySelectorAll('.js-plotly-plot').length >= {charts}",
                                        timeout=60000)
                 settle(page)
-                results[path] = _measure(page, label, presses, charts=True)
-            base.append(baseline())   # before and after: the machine's load may drift
+                for label in page.evaluate(SLIDERS_JS):
+                    results[(path, label)] = _rest_after_presses(page, label, presses)
+            base.append(baseline())
         return statistics.mean(base), results
     finally:
         browser.close()
