@@ -12,6 +12,7 @@ import dataclasses
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from .rectilinear import AccelerationOptions, compute_metrics, simulate
 from .setup import RPM, Setup, setup_from_json, setup_to_json
 from .turning import turn
 from .tyre import parse_tyre_code
+from . import tracks as _tracks
 
 
 class _Parser(argparse.ArgumentParser):
@@ -124,6 +126,37 @@ def _cmd_turn(args) -> str:
     return tables.to_csv(tables.turning_columns(res)).rstrip("\n")
 
 
+def _track_row(track, info=None) -> dict:
+    corners = _tracks.find_corners(track)
+    row = {"id": track.name, "name": info.name if info else track.name, "line": track.line,
+           "length_m": round(track.length, 1), "stations": track.n, "step_m": round(track.step, 6),
+           "direction": track.direction, "min_radius_m": round(1.0 / float(np.abs(track.curvature).max()), 1),
+           "corners_found": int(corners.apex.size), "widths": track.width_left is not None}
+    if info is not None:
+        row.update({"source_length_m": info.source_length if track.line == "centre" else None,
+                    "published_length_m": info.published_length,
+                    "published_corners": info.published_corners, "layout": info.layout})
+    row["source"] = track.source
+    return row
+
+
+def _cmd_tracks(args) -> str:
+    if args.file is not None:
+        try:
+            with open(args.file, "rb") as fh:
+                raw = fh.read(_tracks.MAX_CSV_BYTES + 1)
+        except OSError as exc:
+            raise ValidationError(f"cannot read track file {args.file}: {exc.strerror}") from None
+        try:
+            track = _tracks.track_from_csv(raw, name=Path(args.file).stem)
+        except ValidationError as exc:
+            raise ValidationError(f"{args.file}: {exc}") from None
+        return json.dumps([_track_row(track)], indent=2)
+    rows = [_track_row(_tracks.load_track(info.id, line), info)
+            for info in _tracks.list_tracks() for line in ("centre", "race")]
+    return json.dumps(rows, indent=2)
+
+
 def _bool_flag(p, name: str, dest: str, help_on: str) -> None:
     p.add_argument(f"--{name}", dest=dest, action="store_true", default=None, help=help_on)
     p.add_argument(f"--no-{name}", dest=dest, action="store_false", default=None)
@@ -173,6 +206,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--variant", choices=["published", "corrected"], default="corrected")
     r.add_argument("--setup", metavar="FILE")
     r.set_defaults(func=_cmd_turn)
+
+    k = sub.add_parser("tracks", help="shipped circuits (or a user's CSV) as JSON: length, corners, source")
+    k.add_argument("--file", metavar="FILE", help="validate a track CSV (x_m, y_m) and print its summary")
+    k.set_defaults(func=_cmd_tracks)
     return p
 
 

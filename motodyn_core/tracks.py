@@ -653,8 +653,8 @@ def track_from_csv(data: str | bytes, name: str = "custom", step: float = 1.0,
                          name=name, step=step, smoothing=smoothing)
 
 
-def find_corners(track: Track, min_curvature: float = 1.0 / 400.0,
-                 min_angle: float = math.radians(15.0)) -> Corners:
+def find_corners(track: Track, min_curvature: float = 1.0 / 300.0,
+                 min_angle: float = math.radians(30.0), merge_gap: float = 20.0) -> Corners:
     """Corners: runs of one curvature sign above a threshold that turn far enough.
 
     Parameters
@@ -662,51 +662,71 @@ def find_corners(track: Track, min_curvature: float = 1.0 / 400.0,
     track : Track
         The line.
     min_curvature : float
-        A station belongs to a corner when its |curvature| exceeds this. [1/m]
+        A station belongs to a corner when its |curvature| exceeds this (default
+        1/300 m: at 200 km/h a 300 m radius takes 10 m/s^2, near full lean). [1/m]
     min_angle : float
-        A run counts as a corner when its heading change exceeds this. [rad]
+        A corner must turn the heading by at least this much. [rad]
+    merge_gap : float
+        Two runs of the same sign less than this far apart are one corner (a
+        radius that opens briefly mid-corner). [m]
 
     Returns
     -------
     Corners
-        In lap order, starting from the first corner after the start line.
+        In lap order of their apexes from the start line.
 
     Notes
     -----
     Circuits number their turns by convention (a flat-out kink may or may not be a
-    turn; a double-apex corner may be one or two); docs/model/tracks.md compares
-    the count with the published numbering.
+    turn; a double-apex corner may be one or two). docs/model/tracks.md "Corners"
+    compares the counts with the published numbering and says how the defaults
+    were chosen.
     """
     k = track.curvature
     n = k.size
+    ds = track.step
     sign = np.where(k > min_curvature, 1, np.where(k < -min_curvature, -1, 0))
+    empty = np.zeros(0)
     if np.all(sign == sign[0]):
         if sign[0] == 0:
-            empty = np.zeros(0)
             return Corners(start=empty, apex=empty, end=empty, curvature=empty, angle=empty)
         i = int(np.argmax(np.abs(k)))
         return Corners(start=np.array([0.0]), apex=track.s[i:i + 1].copy(),
                        end=np.array([track.length]), curvature=k[i:i + 1].copy(),
-                       angle=np.array([float(k.sum() * track.step)]))
-    # Rotate so that station 0 starts a run, then split into runs of equal sign.
-    change = np.flatnonzero(sign != np.roll(sign, 1))
-    shift = int(change[0])
+                       angle=np.array([float(k.sum() * ds)]))
+    # Rotate so that station 0 begins a run; runs are then [start, end) index ranges.
+    shift = int(np.flatnonzero(sign != np.roll(sign, 1))[0])
     sg = np.roll(sign, -shift)
     kk = np.roll(k, -shift)
     starts = np.flatnonzero(sg != np.roll(sg, 1))
     ends = np.append(starts[1:], n)
-    run_sign = sg[starts]
-    csum = np.concatenate([[0.0], np.cumsum(kk)]) * track.step
-    angle = csum[ends] - csum[starts]
-    keep = (run_sign != 0) & (np.abs(angle) >= min_angle)
-    starts, ends, angle = starts[keep], ends[keep], angle[keep]
-    apex_rel = np.array([a + int(np.argmax(np.abs(kk[a:b]))) for a, b in zip(starts, ends)],
-                        dtype=int)
-    to_s = lambda i: ((np.asarray(i) + shift) % n) * track.step  # noqa: E731
-    order = np.argsort(to_s(apex_rel), kind="stable")
-    return Corners(start=to_s(starts)[order], apex=to_s(apex_rel)[order],
-                   end=to_s(ends)[order], curvature=kk[apex_rel][order] if apex_rel.size else np.zeros(0),
-                   angle=angle[order])
+    runs = [[a, b, sg[a]] for a, b in zip(starts, ends) if sg[a] != 0]
+    merged: list[list[int]] = []
+    for run in runs:                  # a few dozen runs per lap
+        if merged and merged[-1][2] == run[2] and (run[0] - merged[-1][1]) * ds < merge_gap:
+            merged[-1][1] = run[1]
+        else:
+            merged.append(run)
+    if (len(merged) > 1 and merged[0][2] == merged[-1][2]
+            and (merged[0][0] + n - merged[-1][1]) * ds < merge_gap):
+        merged[0][0] = merged[-1][0] - n          # joins across the rotated origin
+        merged.pop()
+    csum = np.concatenate([[0.0], np.cumsum(np.concatenate([kk, kk]))]) * ds
+    out = []
+    for a, b, _ in merged:
+        a2, b2 = (a + n, b + n) if a < 0 else (a, b)
+        idx = np.arange(a2, b2) % n
+        angle = csum[b2] - csum[a2]
+        if abs(angle) >= min_angle:
+            apex = int(idx[np.argmax(np.abs(kk[idx]))])
+            out.append((a2, apex, b2, kk[apex], angle))
+    if not out:
+        return Corners(start=empty, apex=empty, end=empty, curvature=empty, angle=empty)
+    a, apex, b, kap, ang = (np.array(v) for v in zip(*out))
+    to_s = lambda i: ((i + shift) % n) * ds  # noqa: E731
+    order = np.argsort(to_s(apex), kind="stable")
+    return Corners(start=to_s(a)[order], apex=to_s(apex)[order], end=to_s(b)[order],
+                   curvature=kap[order].astype(float), angle=ang[order].astype(float))
 
 
 def sector_bounds(track: Track, n: int = 3) -> np.ndarray:
