@@ -59,7 +59,9 @@ MIN_RADIUS = 5.0                           # [m], after smoothing
 DUPLICATE_FRACTION = 0.01                  # segment < 1 % of the median: a duplicate point
 CLOSING_FACTOR = 3.0                       # closing gap <= 3 median segments
 SPACING_FACTOR = 4.0                       # every segment within [1/4, 4] x the median
+MAX_TURN = math.radians(120.0)             # [rad], turn between consecutive segments
 STEP_RANGE = (0.1, 10.0)                   # [m]
+FINE_STEP = 0.5                            # [m], grid of the smoothing
 SMOOTHING_RANGE = (0.0, 100.0)             # [m]
 MAX_WIDTH = 50.0                           # [m] per side
 
@@ -396,6 +398,19 @@ def _check_points(xy: np.ndarray, widths: np.ndarray | None) -> tuple[np.ndarray
                     f"{med:.3g} m; allowed {1 / SPACING_FACTOR:g} to {SPACING_FACTOR:g} times",
                     field="x, y", value=float(seg[worst]), unit="m",
                     allowed=f"[{med / SPACING_FACTOR:.3g}, {med * SPACING_FACTOR:.3g}]")
+    closed = np.vstack([xy, xy[:1]])
+    d = np.diff(closed, axis=0)
+    d_next = np.roll(d, -1, axis=0)
+    turn = np.abs(np.arctan2(d[:, 0] * d_next[:, 1] - d[:, 1] * d_next[:, 0],
+                             np.einsum("ij,ij->i", d, d_next)))
+    worst = int(np.argmax(turn))
+    if turn[worst] > MAX_TURN:
+        i = (worst + 1) % xy.shape[0]
+        raise _fail(f"track reverses direction at point {i}: the line turns "
+                    f"{math.degrees(turn[worst]):.0f} deg there; allowed at most "
+                    f"{math.degrees(MAX_TURN):.0f} deg between consecutive segments "
+                    "(points out of order or a spike)", field="x, y",
+                    value=float(turn[worst]), unit="rad", allowed=f"<= {MAX_TURN:.3g}")
     total = float(seg.sum() + gap)
     if not (LENGTH_RANGE[0] <= total <= LENGTH_RANGE[1]):
         hint = " (x_m, y_m must be metres, not degrees)" if total < LENGTH_RANGE[0] else ""
@@ -448,19 +463,27 @@ def _build(xy: np.ndarray, widths: np.ndarray | None, *, name: str, line: str, s
     n = max(int(round(length / step)), MIN_POINTS)
     ds = length / n
     s = ds * np.arange(n)
-    tt = np.interp(s, sf, tf)
-    pos = spline(tt)
-    d1 = spline(tt, 1)
-    d2 = spline(tt, 2)
+    # Curvature and heading on a grid m times finer than the stations (<= 0.5 m), so
+    # that sampling the spline's curvature (whose slope jumps at every source point)
+    # does not alias into the smoothed result, and the heading unwraps safely; the
+    # stations take every m-th value.
+    m = max(1, math.ceil(ds / FINE_STEP - 1e-9))
+    nf = n * m
+    sfine = (ds / m) * np.arange(nf)
+    tfine = np.interp(sfine, sf, tf)
+    d1 = spline(tfine, 1)
+    d2 = spline(tfine, 2)
     kappa = (d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.hypot(d1[:, 0], d1[:, 1]) ** 3
     psi = np.unwrap(np.arctan2(d1[:, 1], d1[:, 0]))
     closing = (psi[0] - psi[-1] + np.pi) % (2.0 * np.pi) - np.pi
     turning = 2.0 * np.pi * round((psi[-1] + closing - psi[0]) / (2.0 * np.pi))
     if smoothing > 0.0:
-        g = _gaussian(n, ds, smoothing)
-        kappa = np.fft.irfft(g * np.fft.rfft(kappa), n)
-        trend = turning * s / length            # heading minus its trend is periodic
-        psi = np.fft.irfft(g * np.fft.rfft(psi - trend), n) + trend
+        g = _gaussian(nf, ds / m, smoothing)
+        kappa = np.fft.irfft(g * np.fft.rfft(kappa), nf)
+        trend = turning * sfine / length            # heading minus its trend is periodic
+        psi = np.fft.irfft(g * np.fft.rfft(psi - trend), nf) + trend
+    kappa, psi, tt = kappa[::m], psi[::m], tfine[::m]
+    pos = spline(tt)
     if widths is not None:
         wext = np.vstack([widths, widths[:1]])
         widths = np.stack([np.interp(tt, t, wext[:, 0]), np.interp(tt, t, wext[:, 1])])
