@@ -57,14 +57,16 @@ def rounded_rectangle(lx, ly, radius, spacing):
     return x, y, edges
 
 
-def fourier_at(values, step, s_query):
-    """Trigonometric interpolation of a smooth periodic sampled signal at s_query [m]."""
+def fourier_at(values, step, s_query, smoothing=T.DEFAULT_SMOOTHING):
+    """Trigonometric interpolation of a smoothed periodic signal at s_query [m].
+
+    Wavenumbers above 8 / smoothing are dropped: the Gaussian left less than e^-32 there.
+    """
     n = values.size
     coef = np.fft.rfft(values) / n
     k = 2.0 * np.pi * np.fft.rfftfreq(n, step)
-    keep = np.abs(coef) > 1e-14 * np.abs(coef).max()
-    keep[n // 2:] = False                      # drop the Nyquist bin (ambiguous phase)
-    weight = np.where(np.arange(coef.size) == 0, 1.0, 2.0)[keep]
+    keep = k < 8.0 / smoothing
+    weight = np.where(k == 0.0, 1.0, 2.0)[keep]
     return (weight * coef[keep] * np.exp(1j * np.outer(s_query, k[keep]))).real.sum(axis=1)
 
 
@@ -184,7 +186,9 @@ def test_curvature_independent_of_start_point(tid, roll):
     i = int(np.argmin(np.hypot(base.x - moved[0, 0], base.y - moved[0, 1])))
     s0 = base.s[i] + ((moved[0, 0] - base.x[i]) * np.cos(base.heading[i])
                       + (moved[0, 1] - base.y[i]) * np.sin(base.heading[i]))
-    expected = fourier_at(base.curvature, base.step, (s0 + tr.s) % base.length)
+    assert tr.n == base.n                          # same stations, shifted by s0
+    k = 2.0 * np.pi * np.fft.rfftfreq(base.n, base.step)
+    expected = np.fft.irfft(np.fft.rfft(base.curvature) * np.exp(1j * k * s0), base.n)
     # 1e-4 1/m: 0.15 % of Sepang's hairpin curvature (about 0.07 1/m); measured 3e-5.
     assert np.abs(tr.curvature - expected).max() < 1e-4
 
