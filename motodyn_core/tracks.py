@@ -45,8 +45,8 @@ CREDIT = ("Circuits: TUMFTM racetrack-database (Technical University of Munich, 
 #: Default standard deviation of the Gaussian that smooths the curvature. [m]
 #: The sources are sampled every 5 m, so wavelengths below 10 m are not resolved;
 #: a 5 m Gaussian passes < 1 % of a 10 m wavelength and > 95 % of 100 m, and it
-#: keeps the apex curvature of any corner whose constant-radius part is > 20 m
-#: long (the peak of a box of width W falls by 1 - erf(W / (2 sqrt(2) sigma))).
+#: keeps 99.7 % of the apex curvature of any constant-radius arc longer than
+#: 30 m (a box of width W keeps erf(W / (2 sqrt(2) sigma)) of its peak).
 #: docs/model/tracks.md section "Smoothing".
 DEFAULT_SMOOTHING = 5.0
 
