@@ -129,7 +129,7 @@ _ALIASES = {"brandshatch": "brands-hatch", "redbullring": "spielberg", "cota": "
 _LINES = ("centre", "race", "custom")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Track:
     """A closed line resampled at uniform arc-length stations.
 
@@ -287,6 +287,10 @@ def _parse_csv(data: str | bytes) -> tuple[np.ndarray, np.ndarray | None]:
             del lines[j]
             break
     lines = [(i, ln) for i, ln in lines if not ln.startswith("#")]
+    if lines and "," not in lines[0][1] and (columns is None or len(columns) == 1):
+        lineno, ln = lines[0]
+        raise _fail(f"track file line {lineno} ({ln[:40]!r}) has no comma; allowed: "
+                    "comma-separated values x_m,y_m", value=ln[:40], allowed="comma-separated values")
     if columns is None:
         ncol = len(lines[0][1].split(",")) if lines else 2
         columns = ["x_m", "y_m", "w_tr_right_m", "w_tr_left_m"][:ncol] if ncol in (2, 4) \

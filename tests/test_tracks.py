@@ -270,6 +270,8 @@ def _bad(kind):
     if kind == "bad width":
         rows = [f"{float(a)!r},{float(b)!r},5,{-1 if i == 3 else 5}" for i, (a, b) in enumerate(zip(x, y))]
         return "# x_m,y_m,w_tr_right_m,w_tr_left_m\n" + "\n".join(rows)
+    if kind == "semicolons":
+        return csv_text(x, y).replace(",", ";")
     if kind == "not text":
         return 12345
     raise AssertionError(kind)
@@ -292,6 +294,7 @@ def _bad(kind):
     ("no x column", "no column x_m \\(columns found: lat, lon\\)"),
     ("ragged", "line 4 has 3 values, the header 2"),
     ("bad width", "w_tr_left_m = -1 m; allowed \\(0, 50\\] m"),
+    ("semicolons", "line 2 \\('100.0;0.0'\\) has no comma"),
     ("not text", "must be text or bytes, not int"),
 ])
 def test_bad_files_say_what_is_wrong(kind, words):
@@ -306,6 +309,7 @@ def test_csv_forms_accepted():
     for text in (csv_text(x, y, header=""),                          # no header
                  csv_text(x, y, header="# x_m,y_m"),                  # the shipped form
                  "# my lap\n" + csv_text(x, y, header="X_M, Y_M"),    # a comment, any case
+                 csv_text(x, y).replace(",", " , "),                  # spaces around commas
                  csv_text(np.r_[x, x[0]], np.r_[y, y[0]]),            # first point repeated at the end
                  ("\ufeff" + csv_text(x, y)).encode()):               # UTF-8 with BOM, as bytes
         tr = T.track_from_csv(text)
