@@ -394,13 +394,16 @@ def _check_points(xy: np.ndarray, widths: np.ndarray | None) -> tuple[np.ndarray
                     f"{gap / med:.3g} times the median spacing {med:.3g} m; allowed at most "
                     f"{CLOSING_FACTOR:g} times (end the file near its first point)",
                     field="x, y", value=gap, unit="m", allowed=f"<= {CLOSING_FACTOR * med:.4g}")
-    ratio = seg / med
+    seg_all = np.append(seg, gap)                  # the closing segment is part of the line
+    ratio = seg_all / med
     worst = int(np.argmax(np.maximum(ratio, 1.0 / ratio)))
     if not (1.0 / SPACING_FACTOR <= ratio[worst] <= SPACING_FACTOR):
-        raise _fail(f"track spacing is far from uniform: points {worst} and {worst + 1} are "
-                    f"{seg[worst]:.4g} m apart, {ratio[worst]:.3g} times the median spacing "
+        pair = (f"points {worst} and {worst + 1}" if worst < seg.size
+                else f"the last point ({seg.size}) and the first")
+        raise _fail(f"track spacing is far from uniform: {pair} are "
+                    f"{seg_all[worst]:.4g} m apart, {ratio[worst]:.3g} times the median spacing "
                     f"{med:.3g} m; allowed {1 / SPACING_FACTOR:g} to {SPACING_FACTOR:g} times",
-                    field="x, y", value=float(seg[worst]), unit="m",
+                    field="x, y", value=float(seg_all[worst]), unit="m",
                     allowed=f"[{med / SPACING_FACTOR:.3g}, {med * SPACING_FACTOR:.3g}]")
     closed = np.vstack([xy, xy[:1]])
     d = np.diff(closed, axis=0)

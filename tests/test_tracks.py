@@ -245,6 +245,8 @@ def _bad(kind):
     if kind == "uneven":
         keep = np.r_[0:50, 70:200]          # 21 segments' gap: 21 x the median
         return csv_text(x[keep], y[keep])
+    if kind == "short closing":             # last point 10 % of a spacing before the first
+        return csv_text(np.r_[x, x[0] - 0.1 * (x[0] - x[-1])], np.r_[y, y[0] - 0.1 * (y[0] - y[-1])])
     if kind == "reversed points":
         x, y = x.copy(), y.copy()
         x[[50, 51]], y[[50, 51]] = x[[51, 50]], y[[51, 50]]
@@ -286,6 +288,7 @@ def _bad(kind):
     ("duplicate", "points 5 and 6 are duplicates"),
     ("not closed", "not closed: the last point is 143.6 m from the first"),
     ("uneven", "far from uniform: points 49 and 50 are .* times the median"),
+    ("short closing", "the last point \\(200\\) and the first are 0.3141 m apart, 0.1 times"),
     ("reversed points", "reverses direction at point 50"),
     ("tight", "radius of .* m at s = .* after 5 m smoothing; allowed at least 5 m"),
     ("too short", "length 188.4 m is outside 200 to 30000 m"),
