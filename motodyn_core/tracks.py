@@ -61,7 +61,7 @@ CLOSING_FACTOR = 3.0                       # closing gap <= 3 median segments
 SPACING_FACTOR = 4.0                       # every segment within [1/4, 4] x the median
 MAX_TURN = math.radians(120.0)             # [rad], turn between consecutive segments
 STEP_RANGE = (0.1, 10.0)                   # [m]
-FINE_STEP = 0.5                            # [m], grid of the smoothing
+FINE_STEP = 0.5                            # [m], nominal grid of the smoothing
 SMOOTHING_RANGE = (0.0, 100.0)             # [m]
 MAX_WIDTH = 50.0                           # [m] per side
 
@@ -470,11 +470,11 @@ def _build(xy: np.ndarray, widths: np.ndarray | None, *, name: str, line: str, s
     n = max(int(round(length / step)), MIN_POINTS)
     ds = length / n
     s = ds * np.arange(n)
-    # Curvature and heading on a grid m times finer than the stations (<= 0.5 m), so
+    # Curvature and heading on a grid m times finer than the stations (<= 0.525 m), so
     # that sampling the spline's curvature (whose slope jumps at every source point)
     # does not alias into the smoothed result, and the heading unwraps safely; the
     # stations take every m-th value.
-    m = max(1, math.ceil(ds / FINE_STEP - 1e-9))
+    m = max(1, math.ceil(ds / FINE_STEP - 0.05))    # 1.00003 m -> 2, not 3
     nf = n * m
     sfine = (ds / m) * np.arange(nf)
     tfine = np.interp(sfine, sf, tf)

@@ -193,15 +193,16 @@ def test_curvature_independent_of_start_point(tid, roll):
     assert np.abs(tr.curvature - expected).max() < 1e-4
 
 
-@pytest.mark.parametrize("tid", ["sepang", "brands-hatch"])
-def test_curvature_independent_of_station_spacing(tid):
+@pytest.mark.parametrize("tid, step", [("sepang", 2.0), ("brands-hatch", 2.0), ("sepang", 1.7),
+                                       ("spielberg", 3.0)])
+def test_curvature_independent_of_station_spacing(tid, step):
     fine = T.load_track(tid, step=1.0)
-    coarse = T.load_track(tid, step=2.0)
-    assert coarse.length == pytest.approx(fine.length, rel=1e-12)
-    assert abs(coarse.n - fine.n / 2) <= 1
-    expected = fourier_at(fine.curvature, fine.step, coarse.s)
-    # Same tolerance as the start point: 1e-4 1/m (measured <= 2e-5).
-    assert np.abs(coarse.curvature - expected).max() < 1e-4
+    other = T.load_track(tid, step=step)
+    assert other.length == pytest.approx(fine.length, rel=1e-12)
+    assert abs(other.n - fine.length / step) <= 0.5
+    expected = fourier_at(fine.curvature, fine.step, other.s)
+    # Same tolerance as the start point: 1e-4 1/m (measured <= 5e-5).
+    assert np.abs(other.curvature - expected).max() < 1e-4
 
 
 @settings(max_examples=15, deadline=None)
