@@ -712,6 +712,11 @@ def find_corners(track: Track, min_curvature: float = 1.0 / 300.0,
     compares the counts with the published numbering and says how the defaults
     were chosen.
     """
+    for field, value, unit in (("min_curvature", min_curvature, "1/m"),
+                               ("min_angle", min_angle, "rad"), ("merge_gap", merge_gap, "m")):
+        if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value >= 0):
+            raise ValidationError(f"{field} = {value!r} {unit}; allowed a finite number >= 0",
+                                  field=field, value=value, unit=unit, allowed=">= 0")
     k = track.curvature
     n = k.size
     ds = track.step

@@ -159,6 +159,8 @@ def test_rounded_rectangle_straights_are_straight():
     np.testing.assert_allclose(tr.curvature[arc], 1.0 / 60.0, rtol=1e-3)
     corners = T.find_corners(tr)
     assert corners.apex.size == 4
+    with pytest.raises(ValidationError, match="merge_gap = -1 m; allowed a finite number >= 0"):
+        T.find_corners(tr, merge_gap=-1)
     # The smoothed tails below 1/300 1/m lie outside the corner runs: 1.3 % of the angle.
     np.testing.assert_allclose(corners.angle, np.pi / 2, rtol=0.02)
     assert np.all(corners.angle < np.pi / 2)
