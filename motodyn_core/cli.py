@@ -128,9 +128,10 @@ def _cmd_turn(args) -> str:
 
 def _track_row(track, info=None) -> dict:
     corners = _tracks.find_corners(track)
+    min_radius = 1.0 / float(np.abs(track.curvature).max())
     row = {"id": track.name, "name": info.name if info else track.name, "line": track.line,
            "length_m": round(track.length, 1), "stations": track.n, "step_m": round(track.step, 6),
-           "direction": track.direction, "min_radius_m": round(1.0 / float(np.abs(track.curvature).max()), 1),
+           "direction": track.direction, "min_radius_m": round(min_radius, 1),
            "corners_found": int(corners.apex.size), "widths": track.width_left is not None}
     if info is not None:
         row.update({"source_length_m": info.source_length if track.line == "centre" else None,
@@ -207,8 +208,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--setup", metavar="FILE")
     r.set_defaults(func=_cmd_turn)
 
-    k = sub.add_parser("tracks", help="shipped circuits (or a user's CSV) as JSON: length, corners, source")
-    k.add_argument("--file", metavar="FILE", help="validate a track CSV (x_m, y_m) and print its summary")
+    k = sub.add_parser("tracks", help="shipped circuits (or --file, a user's CSV) as JSON")
+    k.add_argument("--file", metavar="FILE", help="validate a track CSV (x_m, y_m), print its summary")
     k.set_defaults(func=_cmd_tracks)
     return p
 

@@ -316,8 +316,8 @@ def _parse_csv(data: str | bytes) -> tuple[np.ndarray, np.ndarray | None]:
     rows = [ln.split(",") for _, ln in lines]
     for (lineno, ln), row in zip(lines, rows):
         if len(row) != ncol:
-            raise _fail(f"track file line {lineno} has {len(row)} values, the header "
-                        f"{ncol} ({', '.join(columns)})", value=ln, allowed=f"{ncol} comma-separated values")
+            raise _fail(f"track file line {lineno} has {len(row)} values; expected {ncol} "
+                        f"({', '.join(columns)})", value=ln, allowed=f"{ncol} values")
     try:
         table = np.array(rows, dtype=float)
     except ValueError:

@@ -273,7 +273,8 @@ def _bad(kind):
         lines[3] += ",1"
         return "\n".join(lines)
     if kind == "bad width":
-        rows = [f"{float(a)!r},{float(b)!r},5,{-1 if i == 3 else 5}" for i, (a, b) in enumerate(zip(x, y))]
+        rows = [f"{float(a)!r},{float(b)!r},5,{-1 if i == 3 else 5}"
+                for i, (a, b) in enumerate(zip(x, y))]
         return "# x_m,y_m,w_tr_right_m,w_tr_left_m\n" + "\n".join(rows)
     if kind == "semicolons":
         return csv_text(x, y).replace(",", ";")
@@ -298,7 +299,7 @@ def _bad(kind):
     ("too long", "length 3.77e\\+04 m is outside 200 to 30000 m"),
     ("degrees", "must be metres, not degrees"),
     ("no x column", "no column x_m \\(columns found: lat, lon\\)"),
-    ("ragged", "line 4 has 3 values, the header 2"),
+    ("ragged", "line 4 has 3 values; expected 2 \\(x_m, y_m\\)"),
     ("bad width", "w_tr_left_m = -1 m; allowed \\(0, 50\\] m"),
     ("semicolons", "line 2 \\('100.0;0.0'\\) has no comma"),
     ("not text", "must be text or bytes, not int"),
