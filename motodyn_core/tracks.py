@@ -212,6 +212,21 @@ class Track:
         k = round(self.turning / (2.0 * math.pi))
         return {1: "anticlockwise", -1: "clockwise"}.get(k, "figure of eight")
 
+    def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """Track edges for a map: the line offset by the widths along its normal.
+
+        Returns
+        -------
+        tuple of ndarray or None
+            ``x_left, y_left, x_right, y_right``, each shape (n,) [m]; None without
+            widths (race lines). The left normal is (-sin heading, cos heading).
+        """
+        if self.width_left is None:
+            return None
+        nx, ny = -np.sin(self.heading), np.cos(self.heading)
+        return (self.x + self.width_left * nx, self.y + self.width_left * ny,
+                self.x - self.width_right * nx, self.y - self.width_right * ny)
+
     @property
     def corner_count(self) -> int:
         """Number of corners :func:`find_corners` finds with its defaults."""
@@ -489,17 +504,17 @@ def _build(xy: np.ndarray, widths: np.ndarray | None, *, name: str, line: str, s
         kappa = np.fft.irfft(g * np.fft.rfft(kappa), nf)
         trend = turning * sfine / length            # heading minus its trend is periodic
         psi = np.fft.irfft(g * np.fft.rfft(psi - trend), nf) + trend
+    worst = int(np.argmax(np.abs(kappa)))         # on the fine grid: no spike between stations
+    if abs(kappa[worst]) * MIN_RADIUS > 1.0:
+        raise _fail(f"track has a radius of {1.0 / abs(kappa[worst]):.3g} m at "
+                    f"s = {sfine[worst]:.0f} m after {smoothing:g} m smoothing; allowed at least "
+                    f"{MIN_RADIUS:g} m (check for spikes or reversed points)", field="curvature",
+                    value=float(1.0 / abs(kappa[worst])), unit="m", allowed=f">= {MIN_RADIUS:g}")
     kappa, psi, tt = kappa[::m], psi[::m], tfine[::m]
     pos = spline(tt)
     if widths is not None:
         wext = np.vstack([widths, widths[:1]])
         widths = np.stack([np.interp(tt, t, wext[:, 0]), np.interp(tt, t, wext[:, 1])])
-    worst = int(np.argmax(np.abs(kappa)))
-    if abs(kappa[worst]) * MIN_RADIUS > 1.0:
-        raise _fail(f"track has a radius of {1.0 / abs(kappa[worst]):.3g} m at s = {s[worst]:.0f} m "
-                    f"after {smoothing:g} m smoothing; allowed at least {MIN_RADIUS:g} m "
-                    "(check for spikes or reversed points)", field="curvature",
-                    value=float(1.0 / abs(kappa[worst])), unit="m", allowed=f">= {MIN_RADIUS:g}")
     return Track(name=name, line=line, source=source, s=s, x=pos[:, 0], y=pos[:, 1],
                  heading=psi, curvature=kappa,
                  width_right=None if widths is None else widths[0],

@@ -89,6 +89,7 @@ def test_shipped_centre_and_race_lines_load(tid):
                                 else T.TRACKS[tid].race_file)
         assert math.hypot(tr.x[0] - xy[0, 0], tr.y[0] - xy[0, 1]) < 1e-9
     assert centre.width_left is not None and race.width_left is None
+    assert race.edges() is None
     assert 2.0 < centre.width_left.min() and centre.width_right.max() < 15.0
 
 
@@ -135,6 +136,10 @@ def test_circle_curvature_and_length(radius, points):
     np.testing.assert_allclose(tr.curvature, 1.0 / radius, rtol=1e-3)
     np.testing.assert_allclose(np.hypot(tr.x, tr.y), radius, rtol=1e-5)
     assert tr.turning == pytest.approx(2.0 * np.pi)
+    wide = T.track_from_xy(x, y, widths_right=np.full(points, 2.0), widths_left=np.full(points, 1.0))
+    xl, yl, xr, yr = wide.edges()             # anticlockwise: the left edge is inside
+    np.testing.assert_allclose(np.hypot(xl, yl), radius - 1.0, rtol=1e-5)
+    np.testing.assert_allclose(np.hypot(xr, yr), radius + 2.0, rtol=1e-5)
     assert tr.corner_count == (1 if radius < 300.0 else 0)   # corners: radius < 300 m
     # Going round the other way: right-hand curvature is negative.
     xr, yr = circle(radius, points, phase=0.3, clockwise=True)
