@@ -7,7 +7,8 @@ uniform arc-length step; the curvature is the spline's analytic curvature
 smoothed by a periodic Gaussian of standard deviation ``smoothing`` [m] along
 the arc. Everything is periodic, so the start line has no end effects.
 
-Conventions: x east, y north [m]; heading psi anticlockwise from +x [rad];
+Conventions: x, y [m] in the source's right-handed planar frame; heading psi
+anticlockwise from +x [rad];
 curvature kappa = d psi / d s [1/m], positive for a left-hand turn (the centre
 of the turn on the left of the direction of travel). The lines run in the race
 direction; s = 0 at the first point of the file (the start line of the source).
@@ -147,7 +148,7 @@ class Track:
     s : ndarray
         Distance from the start line along the line. [m]
     x, y : ndarray
-        Position (x east, y north; origin of the source). [m]
+        Position in the source's right-handed planar frame. [m]
     heading : ndarray
         Direction of travel, anticlockwise from +x, continuous (not wrapped),
         smoothed like the curvature. [rad]
