@@ -11,7 +11,8 @@ Conventions: x, y [m] in the source's right-handed planar frame; heading psi
 anticlockwise from +x [rad];
 curvature kappa = d psi / d s [1/m], positive for a left-hand turn (the centre
 of the turn on the left of the direction of travel). The lines run in the race
-direction; s = 0 at the first point of the file (the start line of the source).
+direction; s = 0 at the first point of the file (on the main straight for the
+shipped circuits; the source does not mark the timing line).
 docs/model/tracks.md gives the data source, the smoothing, the validation rules
 and the corner counts.
 """
