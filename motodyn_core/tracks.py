@@ -147,7 +147,7 @@ class Track:
     source : str
         Origin and credit of the data.
     s : ndarray
-        Distance from the start line along the line. [m]
+        Distance along the line from its first point (s = 0). [m]
     x, y : ndarray
         Position in the source's right-handed planar frame. [m]
     heading : ndarray
@@ -242,8 +242,8 @@ class Corners:
     Attributes
     ----------
     start, apex, end : ndarray
-        Distance from the start line where the corner begins, where |curvature| peaks,
-        and where it ends (``end < start`` when the corner spans the start line). [m]
+        Distance s where the corner begins, where |curvature| peaks,
+        and where it ends (``end < start`` when the corner spans s = 0). [m]
     curvature : ndarray
         Signed curvature at the apex. [1/m]
     angle : ndarray
@@ -720,7 +720,7 @@ def find_corners(track: Track, min_curvature: float = 1.0 / 300.0,
     Returns
     -------
     Corners
-        In lap order of their apexes from the start line.
+        In lap order of their apexes from s = 0.
 
     Notes
     -----
