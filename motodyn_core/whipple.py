@@ -148,17 +148,20 @@ class BenchmarkParameters:
                 "H": (self.IHxx, self.IHyy, self.IHzz, self.IHxz),
                 "F": (self.IFxx, self.IFyy, self.IFxx, 0.0)}.items():
             tol = 1e-12 * max(xx, yy, zz, abs(xz), 1e-300)
-            sub = xx * zz - xz * xz
-            tri = min(xx + yy - zz, yy + zz - xx, zz + xx - yy)
-            if sub < -tol * max(xx, zz, abs(xz)) or tri < -tol:
-                name = f"I{body}yy" if tri < -tol else (f"I{body}xz" if body in "BH"
-                                                        else f"I{body}xx")
-                raise ValidationError(
-                    f"bicycle.{name}: the inertia of body {body} (xx {xx:g}, yy {yy:g}, zz "
-                    f"{zz:g}, xz {xz:g} kg m^2) is not physical; allowed: positive semi-definite "
-                    "with each principal moment at most the sum of the other two",
-                    field=f"bicycle.{name}", value=getattr(self, name), unit="kg m^2",
-                    allowed="a physical inertia tensor")
+            excess = {"xx": xx - yy - zz, "yy": yy - zz - xx, "zz": zz - xx - yy}
+            worst = max(excess, key=excess.get)
+            if excess[worst] > tol:
+                name = f"I{body}{'xx' if body in 'RF' and worst == 'zz' else worst}"
+            elif xx * zz - xz * xz < -tol * max(xx, zz, abs(xz)):
+                name = f"I{body}xz"
+            else:
+                continue
+            raise ValidationError(
+                f"bicycle.{name}: the inertia of body {body} (xx {xx:g}, yy {yy:g}, zz {zz:g}, "
+                f"xz {xz:g} kg m^2) is not physical; allowed: positive semi-definite with each "
+                "principal moment at most the sum of the other two",
+                field=f"bicycle.{name}", value=getattr(self, name), unit="kg m^2",
+                allowed="a physical inertia tensor")
         m = canonical_matrices(self).M
         if not (m[0, 0] > 0 and np.linalg.det(m) > 1e-12 * m[0, 0] * max(m[1, 1], 1e-300)):
             raise ValidationError(
@@ -422,7 +425,7 @@ def _check_max(speed_max, grid):
 
 
 def critical_speeds(params: BenchmarkParameters, speed_max: float = 10.0, *,
-                    grid: int = 4000) -> CriticalSpeeds:
+                    grid: int = 2000) -> CriticalSpeeds:
     """v_d, v_w and v_c of the bicycle in [0, speed_max].
 
     Parameters
