@@ -234,27 +234,29 @@ def eigen(state_matrices) -> tuple[np.ndarray, np.ndarray]:
     Returns
     -------
     eigenvalues : ndarray of complex, shape (n, k)
-        Sorted by real part, then imaginary part: a conjugate pair is adjacent, negative
-        imaginary part first. [1/s]
+        Sorted by real part, then |imaginary part|, then its sign: the two members of a
+        conjugate pair are adjacent, negative imaginary part first. [1/s]
     eigenvectors : ndarray of complex, shape (n, k, k)
         ``eigenvectors[i, :, j]`` belongs to ``eigenvalues[i, j]``; unit 2-norm.
     """
     a = _state_stack(state_matrices)
     w, v = np.linalg.eig(a)
     w = w.astype(complex, copy=False)
-    order = np.argsort(w, axis=1)  # complex sort is lexicographic (real, imag)
+    order = np.lexsort((w.imag, np.abs(w.imag), w.real), axis=-1)
     w = np.take_along_axis(w, order, axis=1)
     v = np.take_along_axis(v.astype(complex, copy=False), order[:, None, :], axis=2)
     return w, v
 
 
 def _partners(w: np.ndarray) -> np.ndarray:
-    """Index of each eigenvalue's conjugate (itself for a real root), shape (n, k)."""
-    n, k = w.shape
-    d = np.abs(w[:, :, None] - np.conj(w)[:, None, :])
-    d[:, np.arange(k), np.arange(k)] = np.inf
-    partner = np.argmin(d, axis=2)
-    return np.where(w.imag == 0.0, np.arange(k)[None, :], partner)
+    """Index of each eigenvalue's conjugate (itself for a real root), shape (n, k).
+
+    LAPACK returns a real matrix's complex eigenvalues as exactly conjugate pairs, and the
+    sort of :func:`eigen` puts the two members side by side, negative imaginary part first.
+    """
+    k = w.shape[1]
+    j = np.arange(k)[None, :]
+    return np.where(w.imag < 0, j + 1, np.where(w.imag > 0, j - 1, j))
 
 
 def _coordinate_amplitudes(w, v, coords) -> np.ndarray:
@@ -296,54 +298,50 @@ def _label_modes(w, v, rules: ModeRules) -> np.ndarray:
     largest = np.argmax(amp, axis=2)
     partner = _partners(w)
     rows = np.arange(n)
-    free = np.ones((n, k), bool)
-    width = max([len(r.name) + len(" (real pair)") for r in rules.rules]
-                + [len(rules.other) + 4])
-    labels = np.full((n, k), "", dtype=f"<U{width}")
+    # codes index `table`: the rules' names, their real pairs, then "other 1".."other k"
+    table = [r.name for r in rules.rules] + [f"{r.name} (real pair)" for r in rules.rules] \
+        + [f"{rules.other} {i}" for i in range(1, k + 1)]
+    codes = np.full((n, k), -1, dtype=np.int16)
     freq = np.abs(w.imag) / (2.0 * math.pi)
     is_real = w.imag == 0.0
+    upper = w.imag > 0.0
+    modulus = np.abs(w)
 
-    def claim(j, has, label):
+    def claim(j, has, code):
         r, j = rows[has], j[has]
-        for jj in (j, partner[r, j]):
-            free[r, jj] = False
-            labels[r, jj] = label
+        codes[r, j] = code
+        codes[r, partner[r, j]] = code
 
-    for rule in rules.rules:
-        ok = free.copy()
+    for i, rule in enumerate(rules.rules):
+        ok = codes < 0
         if rule.dominant:
-            dom = np.array([names.index(d) for d in rule.dominant])
-            ok &= np.isin(largest, dom)
+            ok &= np.isin(largest, [names.index(d) for d in rule.dominant])
         if rule.oscillatory:
             lo, hi = rule.band_hz
-            cand = ok & (w.imag > 0.0) & (freq >= lo) & (freq <= hi)
+            cand = ok & upper & (freq >= lo) & (freq <= hi)
         else:
             cand = ok & is_real
         score = np.where(cand, _score(rule.prefer, w, share, names), -np.inf)
         j = np.argmax(score, axis=1)
         has = cand[rows, j]
-        claim(j, has, rule.name)
-        if rule.real_pair is not None:
-            need = ~has
-            cand2 = ok & is_real & need[:, None]
+        claim(j, has, i)
+        if rule.real_pair is not None and not has.all():
+            cand2 = ok & is_real & ~has[:, None]
             score2 = np.where(cand2, _score(rule.real_pair, w, share, names), -np.inf)
             top = np.argsort(-score2, axis=1, kind="stable")[:, :2]
-            both = need & (np.take_along_axis(cand2, top, axis=1).sum(axis=1) == 2)
-            for col in range(2):
-                claim(top[:, col], both, f"{rule.name} (real pair)")
-    count = np.zeros(n, int)
-    for _ in range(k):
-        cand = free & (w.imag >= 0.0)
-        if not cand.any():
-            break
-        score = np.where(cand, -np.abs(w), -np.inf)
-        j = np.argmax(score, axis=1)
-        has = cand[rows, j]
-        count += has
-        for c in np.unique(count[has]):
-            sel = has & (count == c)
-            claim(j, sel, f"{rules.other} {c}")
-    return labels
+            both = np.take_along_axis(cand2, top, axis=1).all(axis=1)
+            claim(top[:, 0], both, len(rules.rules) + i)
+            claim(top[:, 1], both, len(rules.rules) + i)
+    # the rest, numbered by increasing modulus, a pair counted once
+    rest = (codes < 0) & (w.imag >= 0.0)
+    order = np.argsort(np.where(rest, modulus, np.inf), axis=1, kind="stable")
+    rank = np.empty_like(order)
+    np.put_along_axis(rank, order, np.broadcast_to(np.arange(k), (n, k)), axis=1)
+    r, j = np.nonzero(rest)
+    codes[r, j] = 2 * len(rules.rules) + rank[r, j]
+    codes[r, partner[r, j]] = codes[r, j]
+    width = max(len(x) for x in table)
+    return np.array(table, dtype=f"<U{width}")[codes]
 
 
 # ------------------------------------------------------------------------------------ modes

@@ -2,10 +2,10 @@
 
 J. P. Meijaard, J. M. Papadopoulos, A. Ruina and A. L. Schwab, "Linearized dynamics equations
 for the balance and steer of a bicycle: a benchmark and review", Proc. R. Soc. A 463:1955-1982
-(2007), doi:10.1098/rspa.2007.1857. Equation numbers below are the paper's.
+(2007), doi:10.1098/rspa.2007.1857; tables and sections cited below are the paper's.
 
 Four rigid bodies (rear wheel R, rear frame B with rider, front frame H, front wheel F), knife-
-edge wheels rolling without slip, constant forward speed v. Equation (A.1)/(5.3):
+edge wheels rolling without slip, constant forward speed v. The linearised equations of motion:
 
     M q'' + v C1 q' + (g K0 + v^2 K2) q = f,    q = [phi, delta],  f = [T_phi, T_delta]
 
@@ -84,8 +84,8 @@ class BenchmarkParameters:
     IBzz : float
         Rear frame moment of inertia about z. [kg m^2]
     IBxz : float
-        Rear frame product of inertia xz (the paper's sign convention, I_xz = -int x z dm is
-        not used: the tensor entry is IBxz). [kg m^2]
+        Rear frame product of inertia: the xz entry of its inertia tensor about its mass
+        centre, -integral of x z dm (Table 1's convention). [kg m^2]
     xH : float
         Front frame (fork and handlebar) mass centre, forward of the rear contact. [m]
     zH : float
@@ -99,7 +99,7 @@ class BenchmarkParameters:
     IHzz : float
         Front frame moment of inertia about z. [kg m^2]
     IHxz : float
-        Front frame product of inertia xz (tensor entry). [kg m^2]
+        Front frame product of inertia: the xz entry of its inertia tensor. [kg m^2]
     rF : float
         Front wheel radius. [m]
     mF : float
@@ -173,7 +173,7 @@ class BenchmarkParameters:
 
 @dataclass(frozen=True)
 class CanonicalMatrices:
-    """The benchmark's canonical coefficient matrices, equation (A.1). Each of shape (2, 2).
+    """The benchmark's canonical coefficient matrices, Appendix A. Each of shape (2, 2).
 
     Attributes
     ----------
@@ -218,7 +218,7 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
 
     Notes
     -----
-    Meijaard et al. 2007, Appendix A, equations (A 1)-(A 27): total mass and mass centre (T),
+    Meijaard et al. 2007, Appendix A (docs/model/whipple.md, section 1): total mass and mass centre (T),
     front assembly (A = H + F), its inertia about the steering axis (lambda) and the products
     with x and z, the trail ratio mu = c cos(lam) / w, the wheels' gyrostatic coefficients
     S_R = IRyy / rR, S_F = IFyy / rF, and the static moment S_A = mA uA + mu mT xT.
@@ -227,7 +227,7 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
     w, c, lam, rR, rF = p.w, p.c, p.lam, p.rR, p.rF
     sl, cl = math.sin(lam), math.cos(lam)
     IRzz, IFzz = p.IRxx, p.IFxx
-    # whole bicycle (A 1)-(A 6)
+    # whole bicycle, inertia about the rear contact
     mT = p.mR + p.mB + p.mH + p.mF
     xT = (p.xB * p.mB + p.xH * p.mH + w * p.mF) / mT
     zT = (-rR * p.mR + p.zB * p.mB + p.zH * p.mH - rF * p.mF) / mT
@@ -235,7 +235,7 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
             + p.mH * p.zH ** 2 + p.mF * rF ** 2)
     ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * w * rF
     ITzz = IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB ** 2 + p.mH * p.xH ** 2 + p.mF * w ** 2
-    # front assembly (A 7)-(A 13)
+    # front assembly, inertia about its own mass centre, then about the steering axis
     mA = p.mH + p.mF
     xA = (p.xH * p.mH + w * p.mF) / mA if mA > 0 else w
     zA = (p.zH * p.mH - rF * p.mF) / mA if mA > 0 else -rF
@@ -250,7 +250,6 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
     SR, SF = p.IRyy / rR, p.IFyy / rF
     ST = SR + SF
     SA = mA * uA + mu * mT * xT
-    # (A 20)-(A 27)
     M = np.array([[ITxx, IAlx + mu * ITxz],
                   [IAlx + mu * ITxz, IAll + 2.0 * mu * IAlz + mu ** 2 * ITzz]])
     K0 = np.array([[mT * zT, -SA],
@@ -591,7 +590,8 @@ def steady_turn(params: BenchmarkParameters, speed, steer_torque) -> SteadyTurn:
 
     Notes
     -----
-    Meijaard et al. 2007, equation (A 1) with q'' = q' = 0 (a steady turn of the linear model).
+    Meijaard et al. 2007, the linearised equations of motion with q'' = q' = 0 (a steady
+    turn of the linear model); docs/model/whipple.md, section 3.
     """
     _check_params(params)
     v = np.asarray(speed, dtype=float)
@@ -628,7 +628,7 @@ def steady_turn_at_roll(params: BenchmarkParameters, speed, roll) -> SteadyTurn:
     Returns
     -------
     SteadyTurn
-        From the roll row of (A 1), delta = -(g K0 + v^2 K2)[0, 0] phi / (g K0 + v^2 K2)[0, 1];
+        From the roll row of the equations, delta = -(g K0 + v^2 K2)[0, 0] phi / (g K0 + v^2 K2)[0, 1];
         then T_delta from the steer row. At v_c the torque vanishes: a hands-free turn.
 
     Raises
@@ -716,7 +716,7 @@ def steer_torque_response(params: BenchmarkParameters, speed: float, steer_torqu
     -----
     The states [phi, delta, phi', delta'] are extended with the heading psi and the lateral
     position y of the rear contact, psi' = (v delta + c delta') cos(lam) / w (Meijaard et al.
-    2007, equation 3.5 linearised) and y' = v psi, and integrated by
+    2007, the rear frame's yaw kinematics, linearised) and y' = v psi, and integrated by
     :func:`stability.response`.
     """
     v, scalar = _speeds(speed)
