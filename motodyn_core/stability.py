@@ -10,8 +10,8 @@ recognised; everything here is vectorized over speed (one LAPACK call per matrix
 Mode labelling is by physics, not by sort order or nearest-neighbour tracking (tracking fails
 at double roots and at 0 + 0i; BicycleParameters PR 117). At every speed, independently:
 
-1. eigenvalues are sorted by (real, imaginary) part; a conjugate pair is the two members of an
-   exactly conjugate pair (LAPACK returns real matrices' pairs exactly conjugate);
+1. eigenvalues are sorted by real part, |imaginary part| and its sign, so that the two members
+   of a conjugate pair (exactly conjugate: LAPACK returns real matrices' pairs so) are adjacent;
 2. each :class:`ModeRule`, in the order given, claims the best unclaimed candidate: a conjugate
    pair (``oscillatory=True``) whose damped frequency lies in ``band_hz``, or one real root,
    whose eigenvector's largest coordinate is in ``dominant`` (if given), best by ``prefer``;

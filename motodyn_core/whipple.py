@@ -495,23 +495,24 @@ def critical_speeds(params: BenchmarkParameters, speed_max: float = 10.0, *,
             om_w = float(abs(modes(params, [v_w]).mode("weave").eigenvalue[0].imag))
             break
 
-    # v_c: det(g K0 + v^2 K2) = 0, a polynomial in u = v^2
+    # v_c: det(g K0 + v^2 K2) = a0(v) = 0, a polynomial in u = v^2
     v_c = None
-    a0 = c[0]
-    u_roots = np.roots(a0[::2][::-1]) if np.any(a0[::2][1:] != 0) else np.array([])
+    P = np.polynomial.polynomial
+    a0, da0 = c[0], P.polyder(c[0])
+    even = a0[::2]  # a0 has only even powers of v
+    u_roots = np.roots(even[::-1]) if np.any(even[1:] != 0) else np.array([])
     for u in np.sort(u_roots[np.isreal(u_roots)].real):
         if not 0 < u <= speed_max ** 2:
             continue
-        root = float(brentq(lambda x: np.polynomial.polynomial.polyval(x, a0),
-                            math.sqrt(u) * (1 - 1e-9), min(math.sqrt(u) * (1 + 1e-9), speed_max),
-                            xtol=1e-15, rtol=1e-15)) \
-            if np.polynomial.polynomial.polyval(math.sqrt(u) * (1 - 1e-9), a0) \
-            * np.polynomial.polynomial.polyval(min(math.sqrt(u) * (1 + 1e-9), speed_max), a0) < 0 \
-            else math.sqrt(u)
+        root = math.sqrt(u)
+        for _ in range(3):  # Newton polish of the companion-matrix root
+            slope = P.polyval(root, da0)
+            if slope != 0:
+                root -= P.polyval(root, a0) / slope
         j = int(np.searchsorted(v, root))
         lo, hi = max(j - 1, 0), min(j + 1, v.size - 1)
         if capsize.present[lo] and capsize.present[hi] and capsize.real[lo] < 0 <= capsize.real[hi]:
-            v_c = root
+            v_c = float(root)
             break
     return CriticalSpeeds(v_d, lam_d, v_w, om_w, v_c)
 
