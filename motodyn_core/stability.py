@@ -43,6 +43,7 @@ from .errors import ValidationError
 
 __all__ = ["Coordinate", "ModeRule", "ModeRules", "Modes", "ModeTrack", "ModeShape", "Crossing",
            "Response", "PREFERENCES", "eigen", "compute_modes", "mode_shape",
+           "shape_from_amplitudes",
            "critical_speeds_of", "critical_speed", "response", "time_grid", "step", "pulse",
            "doublet"]
 
@@ -610,20 +611,54 @@ def mode_shape(modes: Modes, name: str, *, reference: str | None = None,
     track = modes.mode(name, real_pair=real_pair)
     coords = modes.rules.coordinates
     cnames = [c.name for c in coords]
-    if reference is not None and reference not in cnames:
-        raise ValidationError(f"reference {reference!r} is not a coordinate", field="reference",
-                              value=reference, allowed=", ".join(cnames))
     n = modes.speeds.shape[0]
     rows = np.arange(n)
     col = np.where(track.present, track.column, 0)
     w = modes.eigenvalues[rows, col][:, None]
     vec = modes.eigenvectors[rows, :, col][:, :, None]  # (n, k, 1)
     z = _coordinate_amplitudes(w, vec, coords)[:, 0, :]  # (n, c)
-    scale = np.array([c.scale for c in coords])
+    return shape_from_amplitudes(track, z, tuple(cnames), tuple(c.unit for c in coords),
+                                 np.array([c.scale for c in coords]), reference=reference)
+
+
+def shape_from_amplitudes(track: ModeTrack, amplitudes, coordinates: tuple[str, ...],
+                          units: tuple[str, ...], scales, *,
+                          reference: str | None = None) -> ModeShape:
+    """Normalise a mode's complex coordinate amplitudes into a :class:`ModeShape`.
+
+    For models whose physical coordinates are not all states (the bicycle's yaw and lateral
+    motion follow from its steer by kinematics); :func:`mode_shape` uses it too.
+
+    Parameters
+    ----------
+    track : ModeTrack
+        The mode (its speeds, presence and eigenvalue).
+    amplitudes : array_like of complex, shape (n, c)
+        Complex displacement of each coordinate in the mode at each speed. [coordinate units]
+    coordinates : tuple of str
+        The c coordinate names.
+    units : tuple of str
+        Their units.
+    scales : array_like, shape (c,)
+        Typical amplitudes for choosing the largest coordinate. [coordinate units]
+    reference : str or None
+        Coordinate to normalise by; None: the largest scaled amplitude at each speed.
+
+    Returns
+    -------
+    ModeShape
+    """
+    z = np.asarray(amplitudes, dtype=complex)
+    scale = np.asarray(scales, dtype=float)
+    n = z.shape[0]
+    rows = np.arange(n)
+    if reference is not None and reference not in coordinates:
+        raise ValidationError(f"reference {reference!r} is not a coordinate", field="reference",
+                              value=reference, allowed=", ".join(coordinates))
     if reference is None:
         ref = np.argmax(np.abs(z) / scale, axis=1)
     else:
-        ref = np.full(n, cnames.index(reference))
+        ref = np.full(n, coordinates.index(reference))
     zr = z[rows, ref][:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         rel = np.where(np.abs(zr) > 0, z / np.where(np.abs(zr) > 0, zr, 1.0), np.nan)
@@ -631,9 +666,9 @@ def mode_shape(modes: Modes, name: str, *, reference: str | None = None,
     mag = np.abs(rel)
     ph = np.angle(rel)
     ph = np.where(ph <= -math.pi, ph + 2 * math.pi, ph)
-    refname = np.array(cnames)[ref]
+    refname = np.array(coordinates)[ref]
     _readonly(mag, ph, refname)
-    return ModeShape(name, modes.speeds, tuple(cnames), tuple(c.unit for c in coords), mag, ph,
+    return ModeShape(track.name, track.speeds, tuple(coordinates), tuple(units), mag, ph,
                      refname, track.present, track.eigenvalue)
 
 

@@ -30,7 +30,7 @@ from .setup import check_number
 
 __all__ = ["BenchmarkParameters", "BENCHMARK", "CanonicalMatrices", "CriticalSpeeds",
            "SteadyTurn", "SteerResponse", "RULES", "canonical_matrices", "state_matrix",
-           "input_matrix", "modes", "critical_speeds", "steady_turn", "steady_turn_at_roll",
+           "input_matrix", "modes", "mode_shape", "critical_speeds", "steady_turn", "steady_turn_at_roll",
            "steer_torque_response"]
 
 
@@ -352,6 +352,56 @@ def modes(params: BenchmarkParameters, speeds) -> stab.Modes:
     """
     v, _ = _speeds(speeds)
     return stab.compute_modes(v, state_matrix(params, v), RULES)
+
+
+def mode_shape(params: BenchmarkParameters, modes: stab.Modes, name: str, *,
+               reference: str | None = "roll", real_pair: bool = False) -> stab.ModeShape:
+    """Roll, steer, yaw and lateral motion of a bicycle mode.
+
+    Parameters
+    ----------
+    params : BenchmarkParameters
+        The bicycle the modes belong to.
+    modes : stability.Modes
+        From :func:`modes`.
+    name : str
+        "weave", "capsize", "castering" (or "weave (real pair)").
+    reference : str or None
+        Coordinate normalised to 1 with phase 0: "roll", "steer", "yaw", "lateral", or None for
+        the largest (lateral scaled by the wheelbase).
+    real_pair : bool
+        Count "<name> (real pair)" as the mode (see :meth:`stability.Modes.mode`).
+
+    Returns
+    -------
+    stability.ModeShape
+        Coordinates ("roll", "steer", "yaw", "lateral"): roll, steer and heading [rad], lateral
+        displacement of the rear contact [m], per unit of the reference.
+
+    Notes
+    -----
+    In a mode q = q0 exp(lambda t) the linearised kinematics psi' = (v delta + c delta')
+    cos(lam) / w and y' = v psi give psi = (v / lambda + c) cos(lam) / w delta and
+    y = v psi / lambda (docs/model/whipple.md, section 2). Where lambda is 0 (capsize exactly
+    at v_c) the heading grows linearly in time and has no finite amplitude; lambda is then
+    floored at 1e-12 1/s.
+    """
+    _check_params(params)
+    track = modes.mode(name, real_pair=real_pair)
+    n = modes.speeds.shape[0]
+    rows = np.arange(n)
+    col = np.where(track.present, track.column, 0)
+    lam = modes.eigenvalues[rows, col]
+    lam = np.where(np.abs(lam) < stab._TINY_RATE, stab._TINY_RATE, lam)
+    v = modes.speeds
+    roll = modes.eigenvectors[rows, 0, col]
+    steer = modes.eigenvectors[rows, 1, col]
+    yaw = (v / lam + params.c) * math.cos(params.lam) / params.w * steer
+    lateral = v * yaw / lam
+    return stab.shape_from_amplitudes(track, np.column_stack([roll, steer, yaw, lateral]),
+                                      ("roll", "steer", "yaw", "lateral"),
+                                      ("rad", "rad", "rad", "m"), [1.0, 1.0, 1.0, params.w],
+                                      reference=reference)
 
 
 # ------------------------------------------------------------------------- critical speeds

@@ -11,8 +11,8 @@ import hypothesis.strategies as hst
 from motodyn_core import stability as stab
 from motodyn_core.errors import ValidationError
 from motodyn_core.whipple import (BENCHMARK, BenchmarkParameters, canonical_matrices,
-                                  critical_speeds, input_matrix, modes, state_matrix, steady_turn,
-                                  steady_turn_at_roll, steer_torque_response)
+                                  critical_speeds, input_matrix, mode_shape, modes, state_matrix,
+                                  steady_turn, steady_turn_at_roll, steer_torque_response)
 
 # Appendix A / section 5 of the paper, as printed (14 significant digits)
 M_PAPER = [[80.81722, 2.31941332208709], [2.31941332208709, 0.29784188199686]]
@@ -131,6 +131,25 @@ def test_countersteering_after_a_steer_torque_pulse():
     assert r.roll[np.searchsorted(t, 0.5)] < 0
     assert r.y[-1] < 0 and r.yaw[-1] < 0
     np.testing.assert_allclose(r.x, 5.0 * t, rtol=1e-15)
+
+
+@pytest.mark.parametrize("name", ["weave", "capsize", "castering"])
+def test_mode_shapes_are_eigenvectors_of_the_model_with_heading_and_path(name):
+    # psi' = (v delta + c delta') cos(lam) / w, y' = v psi: [q, lambda q, psi, y] from the shape
+    # must be an eigenvector of the 6-state model with eigenvalue lambda
+    v = np.array([2.0, 5.0, 8.0])
+    shape = mode_shape(BENCHMARK, modes(BENCHMARK, v), name)
+    assert shape.coordinates == ("roll", "steer", "yaw", "lateral")
+    z = shape.magnitude * np.exp(1j * shape.phase)
+    k = math.cos(BENCHMARK.lam) / BENCHMARK.w
+    for i, vi in enumerate(v):
+        lam = shape.eigenvalue[i]
+        a = np.zeros((6, 6))
+        a[:4, :4] = state_matrix(BENCHMARK, vi)
+        a[4, 1], a[4, 3], a[5, 4] = vi * k, BENCHMARK.c * k, vi
+        x = np.r_[z[i, :2], lam * z[i, :2], z[i, 2:]]
+        np.testing.assert_allclose(a @ x, lam * x, atol=1e-9 * np.abs(lam * x).max())
+    assert np.all(shape.magnitude[:, 0] == 1.0) and np.all(shape.phase[:, 0] == 0.0)
 
 
 def test_input_matrix_is_the_inverse_mass_matrix():
