@@ -30,8 +30,8 @@ from .setup import check_number
 
 __all__ = ["BenchmarkParameters", "BENCHMARK", "CanonicalMatrices", "CriticalSpeeds",
            "SteadyTurn", "SteerResponse", "RULES", "canonical_matrices", "state_matrix",
-           "input_matrix", "modes", "mode_shape", "critical_speeds", "steady_turn", "steady_turn_at_roll",
-           "steer_torque_response"]
+           "input_matrix", "modes", "mode_shape", "critical_speeds", "steady_turn",
+           "steady_turn_at_roll", "steer_torque_response"]
 
 
 def _p(unit: str, lo: float, hi: float, doc: str, *, lo_open: bool = False,
@@ -218,10 +218,11 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
 
     Notes
     -----
-    Meijaard et al. 2007, Appendix A (docs/model/whipple.md, section 1): total mass and mass centre (T),
-    front assembly (A = H + F), its inertia about the steering axis (lambda) and the products
-    with x and z, the trail ratio mu = c cos(lam) / w, the wheels' gyrostatic coefficients
-    S_R = IRyy / rR, S_F = IFyy / rF, and the static moment S_A = mA uA + mu mT xT.
+    Meijaard et al. 2007, Appendix A (docs/model/whipple.md, section 1): total mass and mass
+    centre (T), front assembly (A = H + F), its inertia about the steering axis (lambda) and
+    the products with x and z, the trail ratio mu = c cos(lam) / w, the wheels' gyrostatic
+    coefficients S_R = IRyy / rR, S_F = IFyy / rF, and the static moment
+    S_A = mA uA + mu mT xT.
     """
     p = _check_params(params)
     w, c, lam, rR, rF = p.w, p.c, p.lam, p.rR, p.rF
@@ -679,8 +680,9 @@ def steady_turn_at_roll(params: BenchmarkParameters, speed, roll) -> SteadyTurn:
     Returns
     -------
     SteadyTurn
-        From the roll row of the equations, delta = -(g K0 + v^2 K2)[0, 0] phi / (g K0 + v^2 K2)[0, 1];
-        then T_delta from the steer row. At v_c the torque vanishes: a hands-free turn.
+        From the roll row of the equations,
+        delta = -(g K0 + v^2 K2)[0, 0] phi / (g K0 + v^2 K2)[0, 1]; then T_delta from the
+        steer row. At v_c the torque vanishes: a hands-free turn.
 
     Raises
     ------

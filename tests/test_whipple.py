@@ -172,7 +172,8 @@ def test_bad_speeds_raise(speed):
 @pytest.mark.parametrize("change, field", [
     ({"mB": 0.0}, "bicycle.mB"), ({"w": 0.0}, "bicycle.w"), ({"rR": -0.3}, "bicycle.rR"),
     ({"lam": math.pi / 2}, "bicycle.lam"), ({"g": math.nan}, "bicycle.g"),
-    ({"IBxx": -1.0}, "bicycle.IBxx"), ({"IBzz": 30.0}, "bicycle.IBzz"), ({"IRyy": 0.2}, "bicycle.IRyy"),
+    ({"IBxx": -1.0}, "bicycle.IBxx"), ({"IBzz": 30.0}, "bicycle.IBzz"),
+    ({"IRyy": 0.2}, "bicycle.IRyy"),
     ({"IFyy": 0.5}, "bicycle.IFyy"), ({"IHxz": 1.0}, "bicycle.IHxz"), ({"c": "0.08"}, "bicycle.c"),
 ])
 def test_bad_parameters_raise(change, field):
