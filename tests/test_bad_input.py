@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+import hypothesis.strategies as hst
 
 from motodyn_core import Setup, ValidationError, ducati_848, parse_tyre_code, setup_from_json
 from motodyn_core.presets import DUCATI_848
@@ -18,27 +20,26 @@ from motodyn_core.turning import REASONS, roll_angle, turn_corrected, turn_publi
 from tests.conftest import app, no_exception
 
 FIELDS = [(sec, k) for sec, d in DUCATI_848.items() if isinstance(d, dict) for k in d]
-BAD = {"empty": None, "zero": 0, "negative": -1.0, "nan": math.nan, "inf": math.inf, "huge": 1e12,
-       "text": "12", "list": [1], "bool": True}
+BAD = hst.one_of(hst.none(), hst.just(0), hst.just(-1.0), hst.just(math.nan), hst.just(math.inf),
+                 hst.just(1e12), hst.just("12"), hst.just([1]), hst.booleans(),
+                 hst.floats(-1e7, 1e7, allow_nan=False))
 
 
-def scaled(v, f):
-    return v * f if isinstance(v, float) else v
-
-
-@pytest.mark.parametrize("section, key", FIELDS)
-@pytest.mark.parametrize("kind", [*BAD, "milli", "kilo"])
-def test_every_setup_field_against_every_kind_of_bad_value(section, key, kind):
+@settings(max_examples=400, deadline=None)
+@given(field=hst.sampled_from(FIELDS), value=BAD, scale=hst.sampled_from([None, 1e-3, 1e3]))
+def test_any_setup_field_with_any_bad_value_is_refused_by_name_or_runs_finitely(field, value, scale):
+    """A value (or the preset's own value scaled by 1e-3 or 1e3) is refused with a message naming its
+    field, or accepted and then every model runs finitely on it."""
+    section, key = field
     d = json.loads(json.dumps(DUCATI_848))
     orig = d[section][key]
-    d[section][key] = {"milli": scaled(orig, 1e-3), "kilo": scaled(orig, 1e3)}.get(kind, BAD.get(kind))
+    d[section][key] = orig * scale if scale and isinstance(orig, float) else value
     try:
         s = Setup.from_dict(d)
     except ValidationError as exc:
         assert section in str(exc), str(exc)
         assert key in str(exc) or section == "tyres", str(exc)
         return
-    # Accepted: only a value within the field's allowed range, and the models still run finitely.
     run = simulate_corrected(s, AccelerationOptions(duration=5.0))
     assert np.all(np.isfinite(run.speed)) and np.all(np.isfinite(run.front_load))
     res = turn_corrected(s, np.radians(30), np.radians([1.0, 5.0]))
@@ -134,5 +135,7 @@ def test_form_field_bad_values_keep_the_setup(setups_page, section, key, value):
         assert any(key in e for e in errors), errors
         assert after == ducati_848()
     else:
-        shown = getattr(getattr(after, section), key)
-        assert shown == pytest.approx(value) or key in ("caster", "steering_lock", "rev_limit")
+        # The form shows degrees and rpm where the setup holds rad and rad/s.
+        to_si = {"caster": math.radians, "steering_lock": math.radians,
+                 "rev_limit": lambda rpm: rpm * 2 * math.pi / 60}.get(key, float)
+        assert getattr(getattr(after, section), key) == pytest.approx(to_si(value))
