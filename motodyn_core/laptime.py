@@ -31,6 +31,7 @@ from .envelope import (EnvelopeOptions, _both_brakes, _check_range, _engine_thru
                        _traction_coefficients)
 from .errors import ValidationError
 from .setup import Setup
+from .tracks import Track, sector_bounds
 from .turning import roll_angle
 
 __all__ = ["LapOptions", "Lap", "LIMITS", "lap", "solve_path", "lap_times_for_sprockets",
@@ -169,12 +170,9 @@ def _curvature(curvature, step):
 
 
 def _track_parts(track):
-    try:
-        k, step = track.curvature, track.step
-    except AttributeError:
-        raise ValidationError("track must have curvature [1/m] and step [m] (a tracks.Track)",
-                              field="track") from None
-    return k, step
+    if not isinstance(track, Track):
+        raise ValidationError(f"track must be a tracks.Track, got {type(track).__name__}", field="track")
+    return track.curvature, track.step
 
 
 # ---------------------------------------------------------------- ceiling
@@ -470,19 +468,13 @@ def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, 
                min_speed=float(speed.min()), iterations=iterations, converged=converged)
 
 
-def _sector_starts(track, length):
-    """Sector start distances from the track (tracks.sector_bounds), else one sector."""
-    try:
-        from .tracks import sector_bounds
-    except ImportError:  # pragma: no cover - tracks ships with the package
-        return None
-    bounds = np.asarray(sector_bounds(track), dtype=float).ravel()
-    starts = bounds[(bounds >= 0.0) & (bounds < length)]
-    starts = np.unique(np.append(starts, 0.0))
-    return starts
+def _sector_starts(track, length, sectors):
+    """Start distance of each sector (:func:`motodyn_core.tracks.sector_bounds`). [m]"""
+    bounds = np.asarray(sector_bounds(track, sectors), dtype=float)
+    return bounds[:-1] * (length / bounds[-1])
 
 
-def lap(setup: Setup, track, options: LapOptions | None = None) -> Lap:
+def lap(setup: Setup, track: Track, options: LapOptions | None = None, *, sectors: int = 3) -> Lap:
     """One closed lap of a track, quasi-steady (module docstring).
 
     Parameters
@@ -490,8 +482,10 @@ def lap(setup: Setup, track, options: LapOptions | None = None) -> Lap:
     setup : Setup
     track : tracks.Track
         Closed path with uniform stations: ``curvature`` [1/m], shape (n,), and ``step`` [m];
-        station n is station 0. Sectors from :func:`motodyn_core.tracks.sector_bounds`.
+        station n is station 0.
     options : LapOptions, optional
+    sectors : int
+        Number of sectors, equal distances (:func:`motodyn_core.tracks.sector_bounds`), 1 to 20.
 
     Returns
     -------
@@ -500,7 +494,7 @@ def lap(setup: Setup, track, options: LapOptions | None = None) -> Lap:
     """
     opts = _options(options)
     k, step = _curvature(*_track_parts(track))
-    starts = _sector_starts(track, k.size * step)
+    starts = _sector_starts(track, k.size * step, sectors)
     return _solve(setup, k, step, opts, closed=True, sector_starts=starts)
 
 
