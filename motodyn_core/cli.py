@@ -17,8 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from . import tables
+from .braking import BrakeOptions, brake
 from .errors import ValidationError
 from .gearing import gearing_table
+from .laptime import LapOptions, lap
 from .presets import ducati_848
 from .rectilinear import AccelerationOptions, compute_metrics, simulate
 from .setup import RPM, Setup, setup_from_json, setup_to_json
@@ -157,6 +159,67 @@ def _cmd_tracks(args) -> str:
     return json.dumps(rows, indent=2)
 
 
+def _cmd_brake(args) -> str:
+    setup = _load_setup(args.setup)
+    for name, val, lo in (("--from-kmh", args.from_kmh, 2.0), ("--to-kmh", args.to_kmh, 0.0)):
+        if not (math.isfinite(val) and lo <= val <= 540.0):
+            raise ValidationError(f"{name} {val:g}: allowed {lo:g} to 540 km/h")
+    if args.to_kmh >= args.from_kmh:
+        raise ValidationError(f"--to-kmh {args.to_kmh:g} must be below --from-kmh {args.from_kmh:g}")
+    opts = BrakeOptions(friction_coefficient=1.2 if args.mu is None else args.mu,
+                        engine_braking=args.engine_braking, time_step=args.time_step)
+    run = brake(setup, args.from_kmh * tables.KMH, args.to_kmh * tables.KMH, args.front_only, opts)
+    if args.summary:
+        return json.dumps({"setup": run.setup_name, "from_kmh": args.from_kmh, "to_kmh": args.to_kmh,
+                           "front_only": run.front_only, "distance_m": run.total_distance,
+                           "time_s": run.total_time, "limited_by": run.limited_by,
+                           "deceleration_ms2": float(run.deceleration[0]),
+                           "friction_coefficient": opts.friction_coefficient,
+                           "engine_braking": opts.engine_braking}, indent=2)
+    return tables.to_csv({"time_s": run.time, "speed_kmh": run.speed / tables.KMH,
+                          "deceleration_ms2": run.deceleration, "distance_m": run.distance,
+                          "front_load_N": run.front_load, "rear_load_N": run.rear_load,
+                          "limit": run.limit}).rstrip("\n")
+
+
+def _lap_track(args):
+    path = Path(args.track)
+    if path.suffix.lower() == ".csv" or path.is_file():
+        try:
+            with open(path, "rb") as fh:
+                raw = fh.read(_tracks.MAX_CSV_BYTES + 1)
+        except OSError as exc:
+            raise ValidationError(f"cannot read track file {args.track}: {exc.strerror}") from None
+        try:
+            return _tracks.track_from_csv(raw, name=path.stem, step=args.step_m)
+        except ValidationError as exc:
+            raise ValidationError(f"{args.track}: {exc}") from None
+    return _tracks.load_track(args.track, args.line, args.step_m)
+
+
+def _cmd_lap(args) -> str:
+    setup = _load_setup(args.setup)
+    track = _lap_track(args)
+    changes = {}
+    if args.mu is not None:
+        changes["friction_coefficient"] = args.mu
+    if args.lean_limit_deg is not None:
+        changes["lean_limit"] = math.radians(args.lean_limit_deg)
+    res = lap(setup, track, LapOptions(**changes))
+    if args.summary:
+        return json.dumps({"setup": res.setup_name, "track": track.name, "line": track.line,
+                           "lap_time_s": res.lap_time, "sector_times_s": res.sector_times.tolist(),
+                           "top_speed_kmh": res.top_speed / tables.KMH,
+                           "min_speed_kmh": res.min_speed / tables.KMH, "track_length_m": res.length,
+                           "step_m": res.step, "converged": res.converged, "iterations": res.iterations},
+                          indent=2)
+    return tables.to_csv({"distance_m": res.distance, "speed_kmh": res.speed / tables.KMH, "gear": res.gear,
+                          "engine_rpm": res.engine_speed / RPM, "lean_deg": np.degrees(res.lean),
+                          "long_accel_ms2": res.long_accel, "lat_accel_ms2": res.lat_accel,
+                          "limit": res.limit, "time_s": res.time,
+                          "curvature_1pm": res.curvature}).rstrip("\n")
+
+
 def _bool_flag(p, name: str, dest: str, help_on: str) -> None:
     p.add_argument(f"--{name}", dest=dest, action="store_true", default=None, help=help_on)
     p.add_argument(f"--no-{name}", dest=dest, action="store_false", default=None)
@@ -210,6 +273,27 @@ def build_parser() -> argparse.ArgumentParser:
     k = sub.add_parser("tracks", help="shipped circuits (or a user's CSV) as JSON: length, corners, source")
     k.add_argument("--file", metavar="FILE", help="validate a track CSV (x_m, y_m) and print its summary")
     k.set_defaults(func=_cmd_tracks)
+
+    b = sub.add_parser("brake", help="straight-line braking as CSV (or --summary JSON)")
+    b.add_argument("--from-kmh", type=float, required=True, help="speed at the start [km/h]")
+    b.add_argument("--to-kmh", type=float, default=0.0, help="speed at the end [km/h]")
+    b.add_argument("--front-only", action="store_true", help="front brake alone")
+    b.add_argument("--mu", type=float, help="tyre-road friction coefficient (default 1.2)")
+    b.add_argument("--engine-braking", action="store_true", help="add the engine's drag torque")
+    b.add_argument("--time-step", type=float, default=0.01, help="output interval [s]")
+    b.add_argument("--setup", metavar="FILE")
+    b.add_argument("--summary", action="store_true", help="print distance, time and limit as JSON")
+    b.set_defaults(func=_cmd_brake)
+
+    q = sub.add_parser("lap", help="quasi-steady lap as CSV against distance (or --summary JSON)")
+    q.add_argument("--track", required=True, help="shipped circuit (see 'tracks') or a CSV file (x_m, y_m)")
+    q.add_argument("--line", choices=["centre", "race"], default="centre", help="shipped circuits only")
+    q.add_argument("--step-m", type=float, default=1.0, help="station spacing [m]")
+    q.add_argument("--mu", type=float, help="tyre-road friction coefficient (default 1.2)")
+    q.add_argument("--lean-limit-deg", type=float, help="largest roll of the motorcycle [deg] (default 56)")
+    q.add_argument("--setup", metavar="FILE")
+    q.add_argument("--summary", action="store_true", help="print lap and sector times as JSON")
+    q.set_defaults(func=_cmd_lap)
     return p
 
 
