@@ -295,13 +295,30 @@ def _front_brake(mc: _Machine, ay):
     return alpha + np.sqrt(np.maximum(beta - gamma * lat * lat, 0.0))
 
 
+def _least_rear_drive(mc: _Machine, lat_r):
+    """Smallest rear drive force with which the rear circle carries ``lat_r``. [N]
+
+    Positive where F_yr > mu N_r at zero longitudinal force: the drive force's load transfer
+    S h/p must help (near the lateral limit the machine cannot brake, only hold or slow by
+    drag). The lower root of (1 - c^2) S^2 - 2 mu c c_r S - (mu^2 c_r^2 - F_yr^2) = 0.
+    """
+    c = mc.mu * mc.h / mc.p
+    mu_c = mc.mu * mc.c_rear
+    if c == 1.0:
+        s = (lat_r ** 2 - mu_c ** 2) / (2.0 * mu_c)
+    else:
+        s = (mu_c * c - np.sqrt(np.maximum(mu_c ** 2 - (1.0 - c * c) * lat_r ** 2, 0.0))) / (1.0 - c * c)
+    return np.maximum(s, 0.0)
+
+
 def _both_brakes(mc: _Machine, ay):
     """Largest total braking force with an ideal balance, and whether the stoppie binds.
 
     Both circles: B <= sqrt((mu N_f)^2 - F_yf^2) + sqrt((mu N_r)^2 - F_yr^2) with
     N_f = c_f + B h/p, N_r = c_r - B h/p. The right side minus B is concave in B, so the
     feasible B form an interval from 0: bisection on feasibility, up to the stoppie force.
-    Returns (B [N], stoppie bool).
+    Where the rear circle cannot carry F_yr without drive (F_yr > mu c_r), B is minus the
+    least drive force (:func:`_least_rear_drive`). Returns (B [N], stoppie bool).
     """
     ay = np.asarray(ay, dtype=float)
     lat_f = mc.m * ay * mc.b / mc.p
@@ -316,7 +333,7 @@ def _both_brakes(mc: _Machine, ay):
         return cap - bf
 
     hi = _stoppie_force(mc, ay)
-    stoppie = spare(hi) >= 0.0
+    stoppie = (spare(hi) >= 0.0) & (hi > 0.0)
     lo = np.zeros_like(hi)
     top = hi.copy()
     for _ in range(_BISECT):
@@ -324,7 +341,9 @@ def _both_brakes(mc: _Machine, ay):
         ok = spare(mid) >= 0.0
         lo = np.where(ok, mid, lo)
         top = np.where(ok, top, mid)
-    return np.where(stoppie, hi, lo), stoppie
+    force = np.where(stoppie, hi, lo)
+    force = np.where(lat_r > mu * mc.c_rear, -_least_rear_drive(mc, lat_r), force)
+    return force, stoppie
 
 
 # ---------------------------------------------------------------- engine
@@ -502,12 +521,14 @@ def max_drive(setup: Setup, speed, lateral=0.0, options: EnvelopeOptions | None 
 
 
 def _max_brake(mc: _Machine, v, ay, front_only=False):
-    """(deceleration, BRAKE_LIMITS index, tyre braking force B [N])."""
+    """(deceleration, BRAKE_LIMITS index, tyre braking force B [N], negative: drive needed)."""
     stop = _stoppie_force(mc, ay)
     if front_only:
         grip = _front_brake(mc, ay)
         stoppie = stop <= grip
         force = np.minimum(grip, stop)
+        lat_r = mc.m * ay * (mc.p - mc.b) / mc.p
+        force = np.where(lat_r > mc.mu * mc.c_rear, -_least_rear_drive(mc, lat_r), force)
         code = np.where(stoppie, 2, 1)
     else:
         force, stoppie = _both_brakes(mc, ay)
@@ -523,6 +544,8 @@ def max_brake(setup: Setup, speed, lateral=0.0, options: EnvelopeOptions | None 
     friction circles carry, at most the force at which the rear load falls to F_yr/mu
     (at a_y = 0: B = mu m g, or the stoppie a = g (p - b)/h). Front brake only: B from the
     front circle with N_f = m g (b + f h)/p + B h/p, i.e. B = mu N_f solved at a_y = 0.
+    Near the lateral limit the rear tyre needs some drive force (its load transfer) to carry
+    its lateral force: B < 0 there, and at the limit the deceleration falls to 0.
 
     Parameters
     ----------
@@ -538,7 +561,8 @@ def max_brake(setup: Setup, speed, lateral=0.0, options: EnvelopeOptions | None 
     Returns
     -------
     Bound
-        ``value`` the deceleration, positive [m/s^2]; ``limit`` from :data:`BRAKE_LIMITS`.
+        ``value`` the deceleration [m/s^2], positive except at the lateral limit (0 there);
+        ``limit`` from :data:`BRAKE_LIMITS`.
     """
     mc = _machine(setup, options)
     _check_bool("front_only", front_only)

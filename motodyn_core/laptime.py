@@ -44,7 +44,7 @@ LIMITS = ("power", "traction", "wheelie", "rev_limit", "lean", "grip", "braking_
 
 #: Speed-table step for the engine thrust in the passes. [m/s]
 _DV = 0.05
-#: Points of the braking-force table over a_y^2.
+#: Points of the braking-force table over a_y.
 _N_BRAKE = 2049
 #: Bisection steps for the speed ceiling.
 _CEILING_STEPS = 48
@@ -200,8 +200,8 @@ def _lateral_ceiling(mc: _Machine, kappa_abs: np.ndarray) -> np.ndarray:
 class _Tables:
     thrust: np.ndarray      # (rows, nv) engine thrust at v = j * _DV [N]
     v_top: np.ndarray       # (rows,) top gear's rev-limit speed [m/s]
-    brake: np.ndarray       # (_N_BRAKE,) braking force B at a_y^2 = j * dw [N]
-    dw: float               # a_y^2 step [m^2/s^4]
+    brake: np.ndarray       # (_N_BRAKE,) braking force B at a_y = j * da [N]
+    da: float               # a_y step [m/s^2]
     alpha: float
     beta: float
     gamma: float
@@ -215,15 +215,13 @@ def _tables(mc: _Machine, ratios: np.ndarray) -> _Tables:
     nv = int(math.ceil(v_top.max() / _DV)) + 3
     v = np.arange(nv) * _DV
     thrust, _ = _engine_thrust(mc, v[None, :], ratios[:, None, :])
-    ay_cap2 = float(_max_lateral(mc, np.zeros(1))[0][0]) ** 2
-    # The grip limit without the lean limit bounds every a_y the passes meet.
+    # The grip limit at rest (without the lean limit) bounds every a_y the passes meet.
     grip_mc = _Machine(**{**mc.__dict__, "ay_lean": math.inf})
-    ay_cap2 = max(ay_cap2, float(_max_lateral(grip_mc, np.zeros(1))[0][0]) ** 2)
-    dw = ay_cap2 / (_N_BRAKE - 1)
-    force, _ = _both_brakes(mc, np.sqrt(np.arange(_N_BRAKE) * dw))
+    da = float(_max_lateral(grip_mc, np.zeros(1))[0][0]) / (_N_BRAKE - 1)
+    force, _ = _both_brakes(mc, np.arange(_N_BRAKE) * da)
     alpha, beta, gamma = _traction_coefficients(mc, mc.c_rear)
     share = mc.m * (mc.p - mc.b) / mc.p
-    return _Tables(thrust=thrust, v_top=v_top, brake=force, dw=dw, alpha=alpha, beta=beta,
+    return _Tables(thrust=thrust, v_top=v_top, brake=force, da=da, alpha=alpha, beta=beta,
                    gamma=gamma * share * share, sw0=mc.c_front * mc.p / mc.h,
                    sw1=mc.m * mc.b / (mc.p * mc.mu) * mc.p / mc.h)
 
@@ -260,21 +258,21 @@ def _forward(v0, kap, ceil, ds, mc, tb, row):
     return out
 
 
-def _backward(vf, kap2, ds, mc, tb):
+def _backward(vf, kap, ds, mc, tb):
     btab = tb.brake.tolist()
     last = len(btab) - 1
-    inv_dw = 1.0 / tb.dw
+    inv_da = 1.0 / tb.da
     kd, res, inv_m, two_ds = mc.kd, mc.rolling, 1.0 / mc.m, 2.0 * ds
     out = list(vf)
     v = out[-1]
     for i in range(len(out) - 2, -1, -1):
         u = v * v
-        k2 = kap2[i]
-        x = u * u * k2 * inv_dw
+        k = kap[i] * inv_da
+        x = u * k
         j = int(x)
         b = btab[last] if j >= last else btab[j] + (btab[j + 1] - btab[j]) * (x - j)
         w = u + two_ds * (b + kd * u + res) * inv_m
-        x = w * w * k2 * inv_dw
+        x = w * k
         j = int(x)
         b = btab[last] if j >= last else btab[j] + (btab[j + 1] - btab[j]) * (x - j)
         w = u + two_ds * (b + kd * w + res) * inv_m
@@ -314,14 +312,14 @@ def _forward_rows(v0, kap, ceil, ds, mc, tb):
     return out
 
 
-def _backward_rows(vf, kap2, ds, mc, tb):
+def _backward_rows(vf, kap, ds, mc, tb):
     btab = tb.brake
     last = btab.size - 1
-    inv_dw = 1.0 / tb.dw
+    inv_da = 1.0 / tb.da
     kd, res, inv_m, two_ds = mc.kd, mc.rolling, 1.0 / mc.m, 2.0 * ds
 
-    def force(w, k2):
-        x = np.minimum(w * w * k2 * inv_dw, last)
+    def force(w, k):
+        x = np.minimum(w * k, last)
         j = np.minimum(x.astype(np.intp), last - 1)
         return btab[j] + (btab[j + 1] - btab[j]) * (x - j)
 
@@ -329,9 +327,9 @@ def _backward_rows(vf, kap2, ds, mc, tb):
     v = out[-1]
     for i in range(out.shape[0] - 2, -1, -1):
         u = v * v
-        k2 = kap2[i]
-        w = u + two_ds * (force(u, k2) + kd * u + res) * inv_m
-        w = u + two_ds * (force(w, k2) + kd * w + res) * inv_m
+        k = kap[i] * inv_da
+        w = u + two_ds * (force(u, k) + kd * u + res) * inv_m
+        w = u + two_ds * (force(w, k) + kd * w + res) * inv_m
         v = np.minimum(np.sqrt(w), out[i])
         out[i] = v
     return out
@@ -346,7 +344,6 @@ def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
     iterations, converged).
     """
     kap = kap_r.tolist()
-    kap2 = (kap_r * kap_r).tolist()
     batch = ceil_r.ndim == 2
     if batch:
         v0 = ceil_r[0].copy() if start_speed is None else np.minimum(start_speed, ceil_r[0])
@@ -359,7 +356,7 @@ def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
                 vf[-1] = np.minimum(vf[-1], v0)
             elif end_speed is not None:
                 vf[-1] = np.minimum(vf[-1], end_speed)
-            vb = _backward_rows(vf, kap2, ds, mc, tb)
+            vb = _backward_rows(vf, kap, ds, mc, tb)
             new = np.minimum(vb[0], vb[-1])
             done = bool(np.all(np.abs(new - v0) <= opts.tolerance * np.maximum(v0, 1e-9)))
         else:
@@ -368,7 +365,7 @@ def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
                 vf[-1] = min(vf[-1], v0)
             elif end_speed is not None:
                 vf[-1] = min(vf[-1], end_speed)
-            vb = _backward(vf, kap2, ds, mc, tb)
+            vb = _backward(vf, kap, ds, mc, tb)
             new = min(vb[0], vb[-1])
             done = abs(new - v0) <= opts.tolerance * max(v0, 1e-9)
         if done or not closed:
