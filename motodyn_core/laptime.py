@@ -340,38 +340,37 @@ def _backward_rows(vf, kap, ds, mc, tb):
 def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
     """Passes until the lap closes. kap_r, ceil_r: (n+1,) for a lap (station n = 0).
 
-    ceil_r has shape (n+1,) for one setup or (n+1, rows). Returns (speed, forward speed,
-    iterations, converged).
+    ceil_r has shape (n+1,) for one setup or (n+1, rows). Once the start speed has settled, a
+    last forward pass under the backward pass's speeds removes the one step where the
+    backward curve hands over to the forward curve from a higher speed (it would accelerate
+    faster than the drive envelope allows). Returns (speed, forward, backward, iterations,
+    converged).
     """
     kap = kap_r.tolist()
     batch = ceil_r.ndim == 2
     if batch:
         v0 = ceil_r[0].copy() if start_speed is None else np.minimum(start_speed, ceil_r[0])
+        forward, backward, lower = _forward_rows, _backward_rows, np.minimum
     else:
         v0 = float(ceil_r[0]) if start_speed is None else min(start_speed, float(ceil_r[0]))
+        ceil_r = ceil_r.tolist()
+        forward, backward, lower = (lambda *a: _forward(*a, 0)), _backward, min
+    converged = False
     for it in range(1, (opts.max_iterations if closed else 1) + 1):
-        if batch:
-            vf = _forward_rows(v0, kap, ceil_r, ds, mc, tb)
-            if closed:
-                vf[-1] = np.minimum(vf[-1], v0)
-            elif end_speed is not None:
-                vf[-1] = np.minimum(vf[-1], end_speed)
-            vb = _backward_rows(vf, kap, ds, mc, tb)
-            new = np.minimum(vb[0], vb[-1])
-            done = bool(np.all(np.abs(new - v0) <= opts.tolerance * np.maximum(v0, 1e-9)))
-        else:
-            vf = _forward(v0, kap, ceil_r.tolist(), ds, mc, tb, 0)
-            if closed:
-                vf[-1] = min(vf[-1], v0)
-            elif end_speed is not None:
-                vf[-1] = min(vf[-1], end_speed)
-            vb = _backward(vf, kap, ds, mc, tb)
-            new = min(vb[0], vb[-1])
-            done = abs(new - v0) <= opts.tolerance * max(v0, 1e-9)
-        if done or not closed:
-            return np.asarray(vb), np.asarray(vf), it, True
+        vf = forward(v0, kap, ceil_r, ds, mc, tb)
+        if closed:
+            vf[-1] = lower(vf[-1], v0)
+        elif end_speed is not None:
+            vf[-1] = lower(vf[-1], end_speed)
+        vb = backward(vf, kap, ds, mc, tb)
+        new = lower(vb[0], vb[-1])
+        change = np.abs(np.asarray(new) - v0) <= opts.tolerance * np.maximum(v0, 1e-9)
+        if bool(np.all(change)) or not closed:
+            converged = True
+            break
         v0 = new
-    return np.asarray(vb), np.asarray(vf), opts.max_iterations, False
+    final = forward(vb[0], kap, vb if batch else list(vb), ds, mc, tb)
+    return np.asarray(final), np.asarray(vf), np.asarray(vb), it, converged
 
 
 def _prepare(setup, kappa, step, opts, final_ratios=None):
@@ -404,20 +403,20 @@ def _solve(setup, kappa, step, opts, *, closed, start_speed=None, end_speed=None
     else:
         i0 = 0
         order = np.arange(n)
-    vb, vf, iterations, converged = _close(np.abs(kappa)[order], ceil[order], step, mc, tb, opts,
-                                           closed, start_speed, end_speed)
-    dt = _segment_times(vb, step)
-    _check_moving(vb, "lap" if closed else "path")
+    v, vf, vb, iterations, converged = _close(np.abs(kappa)[order], ceil[order], step, mc, tb, opts,
+                                              closed, start_speed, end_speed)
+    dt = _segment_times(v, step)
+    _check_moving(v, "lap" if closed else "path")
     # Back to the path's own order: station i of the path is position (i - i0) mod n.
     pos = (np.arange(n) - i0) % n if closed else np.arange(n)
-    speed = vb[pos]
-    fwd = vf[pos]
+    speed = v[pos]
+    braking = (speed >= vb[pos] * (1.0 - 1e-12)) & (vb[pos] < vf[pos] * (1.0 - 1e-12))
     if closed:
         seg = dt[pos]
-        v_next = vb[pos + 1]
+        v_next = v[pos + 1]
     else:
         seg = np.append(dt, dt[-1] if dt.size else 0.0)
-        v_next = np.append(vb[1:], vb[-1])
+        v_next = np.append(v[1:], v[-1])
     time = np.concatenate([[0.0], np.cumsum(seg)[:-1]])
     lap_time = float(seg.sum()) if closed else float(dt.sum())
     length = n * step if closed else (n - 1) * step
@@ -425,12 +424,12 @@ def _solve(setup, kappa, step, opts, *, closed, start_speed=None, end_speed=None
     long_accel = (v_next ** 2 - speed ** 2) / (2.0 * step)
     if not closed:
         long_accel[-1] = long_accel[-2]
-    return _assemble(setup, opts, mc, ratios[0], tb, closed, kappa, step, distance, time, speed, fwd,
+    return _assemble(setup, opts, mc, ratios[0], tb, closed, kappa, step, distance, time, speed, braking,
                      lat, long_accel, lap_time, length, iterations, converged,
                      sector_starts)
 
 
-def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, speed, fwd, lat,
+def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, speed, braking, lat,
               long_accel, lap_time, length, iterations, converged, sector_starts):
     ay = speed * speed * kappa
     ay_abs = np.abs(ay)
@@ -444,7 +443,6 @@ def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, 
     code = np.where(s_tr < s_eng, 1, 0)
     code = np.where(s_wh < np.minimum(s_eng, s_tr), 2, code)
     code = np.where(speed >= tb.v_top[0] * (1 - 1e-9), 3, code)
-    braking = speed < fwd * (1.0 - 1e-12)
     if braking.any():
         _, bcode, _ = _max_brake(mc, speed[braking], ay_abs[braking])
         code[braking] = np.where(bcode == 2, 7, 6)
@@ -559,9 +557,9 @@ def lap_times_for_final_ratios(setup: Setup, track, final_ratios, options: LapOp
     i0 = int(np.argmin(lat))
     order = np.r_[np.arange(i0, n), np.arange(0, i0), i0]
     ceil = np.minimum(lat[order][:, None], tb.v_top[None, :])
-    vb, _, _, _ = _close(np.abs(k)[order], ceil, step, mc, tb, opts, True, None, None)
-    _check_moving(vb, "lap")
-    return _segment_times(vb, step).sum(axis=0).reshape(shape)
+    v, _, _, _, _ = _close(np.abs(k)[order], ceil, step, mc, tb, opts, True, None, None)
+    _check_moving(v, "lap")
+    return _segment_times(v, step).sum(axis=0).reshape(shape)
 
 
 def lap_times_for_sprockets(setup: Setup, track, fronts, rears, options: LapOptions | None = None) -> np.ndarray:
