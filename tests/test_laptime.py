@@ -128,18 +128,19 @@ def test_halving_the_station_spacing_changes_the_lap_time_little(name, line):
     assert abs(t2 / t1 - 1) < 3e-3
 
 
-# Published lap times (data README; docs/model/laptime.md): comparable 600 cc racing machines
-# at Sepang (World Supersport qualifying 2014, 2:08.331; World Superbike free practice 2015,
-# 2:04.823) and Brands Hatch GP (British Superstock 600 mid-field, about 1:32.5). The 848 of
-# the thesis is a road machine of 140 CV with its rider (248 kg) on a point-mass, per-tyre
-# friction-circle model, so the band is wide: never faster than the superbikes, at most 30 %
-# slower than the 600s. Not fitted: the model's parameters are the thesis's and motodyn's
-# documented defaults.
-COMPARABLE = {"sepang": (124.823, 128.331), "brands-hatch": (None, 92.5)}
-# The other circuits: MotoGP pole laps (about 2019, approximate) as the fastest any motorcycle
-# goes, and a band up to 1.45 times that.
-MOTOGP_POLE = {"sepang": 118.3, "brands-hatch": None, "spielberg": 83.8, "silverstone": 118.2,
-               "austin": 122.1}
+# Published lap times (data README; docs/model/laptime.md), brackets and not targets:
+# comparable racing machines at Sepang (World Supersport qualifying 2014, 2:08.331; World
+# Superbike free practice 2015, 2:04.823), Brands Hatch GP (British Superstock 600 mid-field,
+# about 1:32.5) and Austin (Moto2 pole 2019, 2:10.875: 765 cm^3, about 140 PS). The 848 of the
+# thesis is a road machine of 140 CV with its rider (248 kg) on a point-mass model with
+# per-tyre friction circles, so the band is wide: never faster than the superbikes or the
+# fastest given, at most 30 % slower than the comparable machine. Not fitted: the parameters
+# are the thesis's and motodyn's documented defaults.
+COMPARABLE = {"sepang": (124.823, 128.331), "brands-hatch": (None, 92.5), "austin": (None, 130.875)}
+# MotoGP pole laps of 2019 (Roadracing World and others): no motorcycle is faster; a band up
+# to 1.45 times that.
+MOTOGP_POLE = {"sepang": 118.303, "brands-hatch": None, "spielberg": 83.027, "silverstone": 118.168,
+               "austin": 123.787}
 
 
 @pytest.mark.parametrize("info", list_tracks(), ids=lambda i: i.id)
