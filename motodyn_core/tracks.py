@@ -7,10 +7,12 @@ uniform arc-length step; the curvature is the spline's analytic curvature
 smoothed by a periodic Gaussian of standard deviation ``smoothing`` [m] along
 the arc. Everything is periodic, so the start line has no end effects.
 
-Conventions: x east, y north [m]; heading psi anticlockwise from +x [rad];
+Conventions: x, y [m] in the source's right-handed planar frame; heading psi
+anticlockwise from +x [rad];
 curvature kappa = d psi / d s [1/m], positive for a left-hand turn (the centre
 of the turn on the left of the direction of travel). The lines run in the race
-direction; s = 0 at the first point of the file (the start line of the source).
+direction; s = 0 at the first point of the file (on the main straight for the
+shipped circuits; the source does not mark the timing line).
 docs/model/tracks.md gives the data source, the smoothing, the validation rules
 and the corner counts.
 """
@@ -45,8 +47,8 @@ CREDIT = ("Circuits: TUMFTM racetrack-database (Technical University of Munich, 
 #: Default standard deviation of the Gaussian that smooths the curvature. [m]
 #: The sources are sampled every 5 m, so wavelengths below 10 m are not resolved;
 #: a 5 m Gaussian passes < 1 % of a 10 m wavelength and > 95 % of 100 m, and it
-#: keeps the apex curvature of any corner whose constant-radius part is > 20 m
-#: long (the peak of a box of width W falls by 1 - erf(W / (2 sqrt(2) sigma))).
+#: keeps 99.7 % of the apex curvature of any constant-radius arc longer than
+#: 30 m (a box of width W keeps erf(W / (2 sqrt(2) sigma)) of its peak).
 #: docs/model/tracks.md section "Smoothing".
 DEFAULT_SMOOTHING = 5.0
 
@@ -61,7 +63,7 @@ CLOSING_FACTOR = 3.0                       # closing gap <= 3 median segments
 SPACING_FACTOR = 4.0                       # every segment within [1/4, 4] x the median
 MAX_TURN = math.radians(120.0)             # [rad], turn between consecutive segments
 STEP_RANGE = (0.1, 10.0)                   # [m]
-FINE_STEP = 0.5                            # [m], grid of the smoothing
+FINE_STEP = 0.5                            # [m], nominal grid of the smoothing
 SMOOTHING_RANGE = (0.0, 100.0)             # [m]
 MAX_WIDTH = 50.0                           # [m] per side
 
@@ -129,7 +131,7 @@ _ALIASES = {"brandshatch": "brands-hatch", "redbullring": "spielberg", "cota": "
 _LINES = ("centre", "race", "custom")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Track:
     """A closed line resampled at uniform arc-length stations.
 
@@ -145,9 +147,9 @@ class Track:
     source : str
         Origin and credit of the data.
     s : ndarray
-        Distance from the start line along the line. [m]
+        Distance along the line from its first point (s = 0). [m]
     x, y : ndarray
-        Position (x east, y north; origin of the source). [m]
+        Position in the source's right-handed planar frame. [m]
     heading : ndarray
         Direction of travel, anticlockwise from +x, continuous (not wrapped),
         smoothed like the curvature. [rad]
@@ -212,6 +214,21 @@ class Track:
         k = round(self.turning / (2.0 * math.pi))
         return {1: "anticlockwise", -1: "clockwise"}.get(k, "figure of eight")
 
+    def edges(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """Track edges for a map: the line offset by the widths along its normal.
+
+        Returns
+        -------
+        tuple of ndarray or None
+            ``x_left, y_left, x_right, y_right``, each shape (n,) [m]; None without
+            widths (race lines). The left normal is (-sin heading, cos heading).
+        """
+        if self.width_left is None:
+            return None
+        nx, ny = -np.sin(self.heading), np.cos(self.heading)
+        return (self.x + self.width_left * nx, self.y + self.width_left * ny,
+                self.x - self.width_right * nx, self.y - self.width_right * ny)
+
     @property
     def corner_count(self) -> int:
         """Number of corners :func:`find_corners` finds with its defaults."""
@@ -225,8 +242,8 @@ class Corners:
     Attributes
     ----------
     start, apex, end : ndarray
-        Distance from the start line where the corner begins, where |curvature| peaks,
-        and where it ends (``end < start`` when the corner spans the start line). [m]
+        Distance s where the corner begins, where |curvature| peaks,
+        and where it ends (``end < start`` when the corner spans s = 0). [m]
     curvature : ndarray
         Signed curvature at the apex. [1/m]
     angle : ndarray
@@ -287,6 +304,10 @@ def _parse_csv(data: str | bytes) -> tuple[np.ndarray, np.ndarray | None]:
             del lines[j]
             break
     lines = [(i, ln) for i, ln in lines if not ln.startswith("#")]
+    if lines and "," not in lines[0][1] and (columns is None or len(columns) == 1):
+        lineno, ln = lines[0]
+        raise _fail(f"track file line {lineno} ({ln[:40]!r}) has no comma; allowed: "
+                    "comma-separated values x_m,y_m", value=ln[:40], allowed="comma-separated values")
     if columns is None:
         ncol = len(lines[0][1].split(",")) if lines else 2
         columns = ["x_m", "y_m", "w_tr_right_m", "w_tr_left_m"][:ncol] if ncol in (2, 4) \
@@ -312,8 +333,8 @@ def _parse_csv(data: str | bytes) -> tuple[np.ndarray, np.ndarray | None]:
     rows = [ln.split(",") for _, ln in lines]
     for (lineno, ln), row in zip(lines, rows):
         if len(row) != ncol:
-            raise _fail(f"track file line {lineno} has {len(row)} values, the header "
-                        f"{ncol} ({', '.join(columns)})", value=ln, allowed=f"{ncol} comma-separated values")
+            raise _fail(f"track file line {lineno} has {len(row)} values; expected {ncol} "
+                        f"({', '.join(columns)})", value=ln, allowed=f"{ncol} values")
     try:
         table = np.array(rows, dtype=float)
     except ValueError:
@@ -390,13 +411,16 @@ def _check_points(xy: np.ndarray, widths: np.ndarray | None) -> tuple[np.ndarray
                     f"{gap / med:.3g} times the median spacing {med:.3g} m; allowed at most "
                     f"{CLOSING_FACTOR:g} times (end the file near its first point)",
                     field="x, y", value=gap, unit="m", allowed=f"<= {CLOSING_FACTOR * med:.4g}")
-    ratio = seg / med
+    seg_all = np.append(seg, gap)                  # the closing segment is part of the line
+    ratio = seg_all / med
     worst = int(np.argmax(np.maximum(ratio, 1.0 / ratio)))
     if not (1.0 / SPACING_FACTOR <= ratio[worst] <= SPACING_FACTOR):
-        raise _fail(f"track spacing is far from uniform: points {worst} and {worst + 1} are "
-                    f"{seg[worst]:.4g} m apart, {ratio[worst]:.3g} times the median spacing "
+        pair = (f"points {worst} and {worst + 1}" if worst < seg.size
+                else f"the last point ({seg.size}) and the first")
+        raise _fail(f"track spacing is far from uniform: {pair} are "
+                    f"{seg_all[worst]:.4g} m apart, {ratio[worst]:.3g} times the median spacing "
                     f"{med:.3g} m; allowed {1 / SPACING_FACTOR:g} to {SPACING_FACTOR:g} times",
-                    field="x, y", value=float(seg[worst]), unit="m",
+                    field="x, y", value=float(seg_all[worst]), unit="m",
                     allowed=f"[{med / SPACING_FACTOR:.3g}, {med * SPACING_FACTOR:.3g}]")
     closed = np.vstack([xy, xy[:1]])
     d = np.diff(closed, axis=0)
@@ -463,11 +487,11 @@ def _build(xy: np.ndarray, widths: np.ndarray | None, *, name: str, line: str, s
     n = max(int(round(length / step)), MIN_POINTS)
     ds = length / n
     s = ds * np.arange(n)
-    # Curvature and heading on a grid m times finer than the stations (<= 0.5 m), so
+    # Curvature and heading on a grid m times finer than the stations (<= 0.525 m), so
     # that sampling the spline's curvature (whose slope jumps at every source point)
     # does not alias into the smoothed result, and the heading unwraps safely; the
     # stations take every m-th value.
-    m = max(1, math.ceil(ds / FINE_STEP - 1e-9))
+    m = max(1, math.ceil(ds / FINE_STEP - 0.05))    # 1.00003 m -> 2, not 3
     nf = n * m
     sfine = (ds / m) * np.arange(nf)
     tfine = np.interp(sfine, sf, tf)
@@ -482,17 +506,17 @@ def _build(xy: np.ndarray, widths: np.ndarray | None, *, name: str, line: str, s
         kappa = np.fft.irfft(g * np.fft.rfft(kappa), nf)
         trend = turning * sfine / length            # heading minus its trend is periodic
         psi = np.fft.irfft(g * np.fft.rfft(psi - trend), nf) + trend
+    worst = int(np.argmax(np.abs(kappa)))         # on the fine grid: no spike between stations
+    if abs(kappa[worst]) * MIN_RADIUS > 1.0:
+        raise _fail(f"track has a radius of {1.0 / abs(kappa[worst]):.3g} m at "
+                    f"s = {sfine[worst]:.0f} m after {smoothing:g} m smoothing; allowed at least "
+                    f"{MIN_RADIUS:g} m (check for spikes or reversed points)", field="curvature",
+                    value=float(1.0 / abs(kappa[worst])), unit="m", allowed=f">= {MIN_RADIUS:g}")
     kappa, psi, tt = kappa[::m], psi[::m], tfine[::m]
     pos = spline(tt)
     if widths is not None:
         wext = np.vstack([widths, widths[:1]])
         widths = np.stack([np.interp(tt, t, wext[:, 0]), np.interp(tt, t, wext[:, 1])])
-    worst = int(np.argmax(np.abs(kappa)))
-    if abs(kappa[worst]) * MIN_RADIUS > 1.0:
-        raise _fail(f"track has a radius of {1.0 / abs(kappa[worst]):.3g} m at s = {s[worst]:.0f} m "
-                    f"after {smoothing:g} m smoothing; allowed at least {MIN_RADIUS:g} m "
-                    "(check for spikes or reversed points)", field="curvature",
-                    value=float(1.0 / abs(kappa[worst])), unit="m", allowed=f">= {MIN_RADIUS:g}")
     return Track(name=name, line=line, source=source, s=s, x=pos[:, 0], y=pos[:, 1],
                  heading=psi, curvature=kappa,
                  width_right=None if widths is None else widths[0],
@@ -696,7 +720,7 @@ def find_corners(track: Track, min_curvature: float = 1.0 / 300.0,
     Returns
     -------
     Corners
-        In lap order of their apexes from the start line.
+        In lap order of their apexes from s = 0.
 
     Notes
     -----
@@ -705,6 +729,11 @@ def find_corners(track: Track, min_curvature: float = 1.0 / 300.0,
     compares the counts with the published numbering and says how the defaults
     were chosen.
     """
+    for field, value, unit in (("min_curvature", min_curvature, "1/m"),
+                               ("min_angle", min_angle, "rad"), ("merge_gap", merge_gap, "m")):
+        if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value >= 0):
+            raise ValidationError(f"{field} = {value!r} {unit}; allowed a finite number >= 0",
+                                  field=field, value=value, unit=unit, allowed=">= 0")
     k = track.curvature
     n = k.size
     ds = track.step
