@@ -54,8 +54,8 @@ DRIVE_LIMITS = ("power", "traction", "wheelie", "rev_limit")
 #: (front brake only), the rear wheel lifting.
 BRAKE_LIMITS = ("braking_grip", "front_grip", "stoppie")
 
-#: Bisection steps for the braking force with both brakes (2^-50 of the bracket).
-_BISECT = 50
+#: Bisection steps for the braking force with both brakes (2^-44 of the bracket).
+_BISECT = 44
 
 
 def _check_range(name: str, value, unit: str, lo: float, hi: float) -> None:
@@ -311,6 +311,24 @@ def _least_rear_drive(mc: _Machine, lat_r):
     return np.maximum(s, 0.0)
 
 
+def _brake_spare(mc: _Machine, ay, bf):
+    """Grip both circles have left at total braking force ``bf``, minus ``bf``. [N]"""
+    lat_f = mc.m * ay * mc.b / mc.p
+    lat_r = mc.m * ay * (mc.p - mc.b) / mc.p
+    k = mc.h / mc.p
+    nf = mc.c_front + bf * k
+    nr = mc.c_rear - bf * k
+    cap = np.sqrt(np.maximum((mc.mu * nf) ** 2 - lat_f ** 2, 0.0)) \
+        + np.sqrt(np.maximum((mc.mu * nr) ** 2 - lat_r ** 2, 0.0))
+    return cap - bf
+
+
+def _stoppie_binds(mc: _Machine, ay):
+    """Whether the rear load, not the grip, limits braking with both brakes at |a_y|."""
+    hi = _stoppie_force(mc, ay)
+    return (_brake_spare(mc, ay, hi) >= 0.0) & (hi > 0.0)
+
+
 def _both_brakes(mc: _Machine, ay):
     """Largest total braking force with an ideal balance, and whether the stoppie binds.
 
@@ -321,28 +339,18 @@ def _both_brakes(mc: _Machine, ay):
     least drive force (:func:`_least_rear_drive`). Returns (B [N], stoppie bool).
     """
     ay = np.asarray(ay, dtype=float)
-    lat_f = mc.m * ay * mc.b / mc.p
-    lat_r = mc.m * ay * (mc.p - mc.b) / mc.p
-    mu, k = mc.mu, mc.h / mc.p
-
-    def spare(bf):
-        nf = mc.c_front + bf * k
-        nr = mc.c_rear - bf * k
-        cap = np.sqrt(np.maximum((mu * nf) ** 2 - lat_f ** 2, 0.0)) \
-            + np.sqrt(np.maximum((mu * nr) ** 2 - lat_r ** 2, 0.0))
-        return cap - bf
-
     hi = _stoppie_force(mc, ay)
-    stoppie = (spare(hi) >= 0.0) & (hi > 0.0)
+    stoppie = _stoppie_binds(mc, ay)
     lo = np.zeros_like(hi)
     top = hi.copy()
     for _ in range(_BISECT):
         mid = 0.5 * (lo + top)
-        ok = spare(mid) >= 0.0
+        ok = _brake_spare(mc, ay, mid) >= 0.0
         lo = np.where(ok, mid, lo)
         top = np.where(ok, top, mid)
     force = np.where(stoppie, hi, lo)
-    force = np.where(lat_r > mu * mc.c_rear, -_least_rear_drive(mc, lat_r), force)
+    lat_r = mc.m * ay * (mc.p - mc.b) / mc.p
+    force = np.where(lat_r > mc.mu * mc.c_rear, -_least_rear_drive(mc, lat_r), force)
     return force, stoppie
 
 

@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .envelope import (EnvelopeOptions, _both_brakes, _check_range, _engine_thrust, _front_drive,
-                       _gear_ratios_over_v, _machine, _Machine, _max_brake, _max_lateral, _rear_traction,
-                       _traction_coefficients)
+                       _gear_ratios_over_v, _machine, _Machine, _max_lateral, _rear_traction,
+                       _stoppie_binds, _traction_coefficients)
 from .errors import ValidationError
 from .setup import Setup
 from .tracks import Track, sector_bounds
@@ -45,9 +45,9 @@ LIMITS = ("power", "traction", "wheelie", "rev_limit", "lean", "grip", "braking_
 #: Speed-table step for the engine thrust in the passes. [m/s]
 _DV = 0.05
 #: Points of the braking-force table over a_y.
-_N_BRAKE = 2049
+_N_BRAKE = 1025
 #: Bisection steps for the speed ceiling.
-_CEILING_STEPS = 48
+_CEILING_STEPS = 32
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -199,6 +199,7 @@ def _lateral_ceiling(mc: _Machine, kappa_abs: np.ndarray) -> np.ndarray:
 @dataclass(frozen=True)
 class _Tables:
     thrust: np.ndarray      # (rows, nv) engine thrust at v = j * _DV [N]
+    thrust0: list           # row 0 of it, as floats for the scalar passes
     v_top: np.ndarray       # (rows,) top gear's rev-limit speed [m/s]
     brake: np.ndarray       # (_N_BRAKE,) braking force B at a_y = j * da [N]
     da: float               # a_y step [m/s^2]
@@ -221,22 +222,27 @@ def _tables(mc: _Machine, ratios: np.ndarray) -> _Tables:
     force, _ = _both_brakes(mc, np.arange(_N_BRAKE) * da)
     alpha, beta, gamma = _traction_coefficients(mc, mc.c_rear)
     share = mc.m * (mc.p - mc.b) / mc.p
-    return _Tables(thrust=thrust, v_top=v_top, brake=force, da=da, alpha=alpha, beta=beta,
+    return _Tables(thrust=thrust, thrust0=thrust[0].tolist(), v_top=v_top, brake=force, da=da, alpha=alpha, beta=beta,
                    gamma=gamma * share * share, sw0=mc.c_front * mc.p / mc.h,
                    sw1=mc.m * mc.b / (mc.p * mc.mu) * mc.p / mc.h)
 
 
 # ---------------------------------------------------------------- passes (one setup, floats)
 
-def _forward(v0, kap, ceil, ds, mc, tb, row):
-    tab = tb.thrust[row].tolist()
+def _forward(v0, kap, ceil, ds, mc, tb, start=0, sweep=False):
+    """Forward pass from station ``start`` at speed v0, each speed at most ``ceil``.
+
+    With ``sweep`` the pass works in ``ceil`` itself and stops at the first station where
+    the cap binds: from there on the old speeds are a forward-consistent chain again.
+    """
+    tab = tb.thrust0
     inv_dv = 1.0 / _DV
     alpha, beta, gamma, sw0, sw1 = tb.alpha, tb.beta, tb.gamma, tb.sw0, tb.sw1
     kd, res, inv_m, two_ds = mc.kd, mc.rolling, 1.0 / mc.m, 2.0 * ds
-    out = [0.0] * len(kap)
+    out = ceil if sweep else [0.0] * len(kap)
     v = v0
-    out[0] = v
-    for i in range(len(kap) - 1):
+    out[start] = v
+    for i in range(start, len(kap) - 1):
         ay = v * v * kap[i]
         x = v * inv_dv
         j = int(x)
@@ -252,7 +258,9 @@ def _forward(v0, kap, ceil, ds, mc, tb, row):
         w = v * v + two_ds * (s - kd * v * v - res) * inv_m
         v = w ** 0.5 if w > 0.0 else 0.0
         c = ceil[i + 1]
-        if v > c:
+        if v >= c:
+            if sweep:
+                break
             v = c
         out[i + 1] = v
     return out
@@ -354,7 +362,7 @@ def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
     else:
         v0 = float(ceil_r[0]) if start_speed is None else min(start_speed, float(ceil_r[0]))
         ceil_r = ceil_r.tolist()
-        forward, backward, lower = (lambda *a: _forward(*a, 0)), _backward, min
+        forward, backward, lower = _forward, _backward, min
     converged = False
     for it in range(1, (opts.max_iterations if closed else 1) + 1):
         vf = forward(v0, kap, ceil_r, ds, mc, tb)
@@ -369,7 +377,14 @@ def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
             converged = True
             break
         v0 = new
-    final = forward(vb[0], kap, vb if batch else list(vb), ds, mc, tb)
+    if batch:
+        final = forward(vb[0], kap, vb, ds, mc, tb)
+    else:
+        # Only where the backward curve hands over to the forward curve can a step be too steep.
+        f, b = np.asarray(vf), np.asarray(vb)
+        final = list(vb)
+        for i in np.flatnonzero((b[:-1] < f[:-1]) & (b[1:] >= f[1:])).tolist():
+            forward(final[i], kap, final, ds, mc, tb, start=i, sweep=True)
     return np.asarray(final), np.asarray(vf), np.asarray(vb), it, converged
 
 
@@ -444,8 +459,7 @@ def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, 
     code = np.where(s_wh < np.minimum(s_eng, s_tr), 2, code)
     code = np.where(speed >= tb.v_top[0] * (1 - 1e-9), 3, code)
     if braking.any():
-        _, bcode, _ = _max_brake(mc, speed[braking], ay_abs[braking])
-        code[braking] = np.where(bcode == 2, 7, 6)
+        code[braking] = np.where(_stoppie_binds(mc, ay_abs[braking]), 7, 6)
     _, lean_binds = _max_lateral(mc, speed)
     at_ceiling = speed >= lat * (1.0 - 1e-6)
     code = np.where(at_ceiling, np.where(lean_binds, 4, 5), code)
