@@ -187,3 +187,20 @@ def test_bad_inputs():
         gg_envelope(SETUP, 20.0, n=3)
     with pytest.raises(ValidationError):
         max_brake(SETUP, 20.0, options=AccelerationOptions())
+
+
+def test_every_public_function_of_the_lap_modules_documents_its_arguments():
+    import inspect
+
+    import motodyn_core.braking as br
+    import motodyn_core.envelope as en
+    import motodyn_core.laptime as lt
+    for mod in (br, en, lt):
+        for name in mod.__all__:
+            obj = getattr(mod, name)
+            if inspect.isfunction(obj):
+                doc = inspect.getdoc(obj) or ""
+                assert "Parameters" in doc and "Returns" in doc, f"{mod.__name__}.{name}"
+                for param in inspect.signature(obj).parameters:
+                    assert f"{param} :" in doc or f", {param}" in doc or f"{param}," in doc, \
+                        f"{mod.__name__}.{name} does not document {param}"
