@@ -211,7 +211,7 @@ class _Tables:
 
 
 def _tables(mc: _Machine, ratios: np.ndarray) -> _Tables:
-    """Engine thrust against speed per row, and the braking force against a_y^2."""
+    """Engine thrust against speed per row, and the braking force against a_y."""
     v_top = mc.rev_limit / ratios[:, -1]
     nv = int(math.ceil(v_top.max() / _DV)) + 3
     v = np.arange(nv) * _DV
@@ -222,8 +222,8 @@ def _tables(mc: _Machine, ratios: np.ndarray) -> _Tables:
     force, _ = _both_brakes(mc, np.arange(_N_BRAKE) * da)
     alpha, beta, gamma = _traction_coefficients(mc, mc.c_rear)
     share = mc.m * (mc.p - mc.b) / mc.p
-    return _Tables(thrust=thrust, thrust0=thrust[0].tolist(), v_top=v_top, brake=force, da=da, alpha=alpha, beta=beta,
-                   gamma=gamma * share * share, sw0=mc.c_front * mc.p / mc.h,
+    return _Tables(thrust=thrust, thrust0=thrust[0].tolist(), v_top=v_top, brake=force, da=da,
+                   alpha=alpha, beta=beta, gamma=gamma * share * share, sw0=mc.c_front * mc.p / mc.h,
                    sw1=mc.m * mc.b / (mc.p * mc.mu) * mc.p / mc.h)
 
 
@@ -349,10 +349,10 @@ def _close(kap_r, ceil_r, ds, mc, tb, opts, closed, start_speed, end_speed):
     """Passes until the lap closes. kap_r, ceil_r: (n+1,) for a lap (station n = 0).
 
     ceil_r has shape (n+1,) for one setup or (n+1, rows). Once the start speed has settled, a
-    last forward pass under the backward pass's speeds removes the one step where the
-    backward curve hands over to the forward curve from a higher speed (it would accelerate
-    faster than the drive envelope allows). Returns (speed, forward, backward, iterations,
-    converged).
+    last forward pass (one setup: sweeps from each hand-over only) under the backward pass's
+    speeds removes the step where the backward curve hands over to the forward curve from a
+    higher speed (it would accelerate faster than the drive envelope allows). Returns
+    (speed, forward, backward, iterations, converged).
     """
     kap = kap_r.tolist()
     batch = ceil_r.ndim == 2
@@ -448,11 +448,10 @@ def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, 
               long_accel, lap_time, length, iterations, converged, sector_starts):
     ay = speed * speed * kappa
     ay_abs = np.abs(ay)
-    _, gear = _engine_thrust(mc, speed, ratios)
+    s_eng, gear = _engine_thrust(mc, speed, ratios)
     w = np.minimum(speed, tb.v_top[0]) * ratios[gear]
     w = np.where(gear == 0, np.maximum(w, mc.launch_speed), w)
     # Drive limit at each station (power, traction, wheelie).
-    s_eng, _ = _engine_thrust(mc, speed, ratios)
     s_tr = _rear_traction(mc, ay_abs)
     s_wh = _front_drive(mc, ay_abs)
     code = np.where(s_tr < s_eng, 1, 0)
