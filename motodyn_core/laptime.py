@@ -82,6 +82,8 @@ class Lap:
     Attributes
     ----------
     setup_name : str
+    track_name, line : str
+        The track's name and line (``"path"`` and ``"custom"`` for :func:`solve_path`).
     options : LapOptions
     closed : bool
         True for a lap (station n is station 0), False for an open run.
@@ -123,6 +125,8 @@ class Lap:
     """
 
     setup_name: str
+    track_name: str
+    line: str
     options: LapOptions
     closed: bool
     lap_time: float
@@ -408,7 +412,8 @@ def _check_moving(v, where):
                               field="track")
 
 
-def _solve(setup, kappa, step, opts, *, closed, start_speed=None, end_speed=None, sector_starts=None):
+def _solve(setup, kappa, step, opts, *, closed, start_speed=None, end_speed=None, sector_starts=None,
+           names=("path", "custom")):
     mc, ratios, tb, lat = _prepare(setup, kappa, step, opts)
     n = kappa.size
     ceil = np.minimum(lat, tb.v_top[0])
@@ -441,11 +446,11 @@ def _solve(setup, kappa, step, opts, *, closed, start_speed=None, end_speed=None
         long_accel[-1] = long_accel[-2]
     return _assemble(setup, opts, mc, ratios[0], tb, closed, kappa, step, distance, time, speed, braking,
                      lat, long_accel, lap_time, length, iterations, converged,
-                     sector_starts)
+                     sector_starts, names)
 
 
 def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, speed, braking, lat,
-              long_accel, lap_time, length, iterations, converged, sector_starts):
+              long_accel, lap_time, length, iterations, converged, sector_starts, names):
     ay = speed * speed * kappa
     ay_abs = np.abs(ay)
     s_eng, gear = _engine_thrust(mc, speed, ratios)
@@ -468,7 +473,7 @@ def _assemble(setup, opts, mc, ratios, tb, closed, kappa, step, distance, time, 
     t_at = np.interp(np.append(starts, length), np.append(distance, length) if closed else distance,
                      np.append(time, lap_time) if closed else time)
     sector_times = np.diff(t_at)
-    return Lap(setup_name=setup.name, options=opts, closed=closed, lap_time=lap_time,
+    return Lap(setup_name=setup.name, track_name=names[0], line=names[1], options=opts, closed=closed, lap_time=lap_time,
                sector_times=sector_times, sector_starts=starts, length=float(length), step=float(step),
                distance=distance, time=time, speed=speed, speed_ceiling=lat, curvature=kappa,
                gear=gear + 1, engine_speed=w, lean=lean, long_accel=long_accel, lat_accel=ay,
@@ -503,7 +508,7 @@ def lap(setup: Setup, track: Track, options: LapOptions | None = None, *, sector
     opts = _options(options)
     k, step = _curvature(*_track_parts(track))
     starts = _sector_starts(track, k.size * step, sectors)
-    return _solve(setup, k, step, opts, closed=True, sector_starts=starts)
+    return _solve(setup, k, step, opts, closed=True, sector_starts=starts, names=(track.name, track.line))
 
 
 def solve_path(setup: Setup, curvature, step: float, *, start_speed: float, end_speed: float | None = None,

@@ -7,7 +7,9 @@ import json
 import math
 
 import numpy as np
+import hypothesis.strategies as hst
 import pytest
+from hypothesis import given, settings
 from scipy.optimize import brentq
 
 from motodyn_core import ValidationError, ducati_848
@@ -119,6 +121,27 @@ def test_invariants_on_a_circuit(sepang):
     assert np.all(res.engine_speed <= SETUP.engine.rev_limit * (1 + 1e-12))
     assert np.all(np.abs(res.lean) <= LapOptions().lean_limit * (1 + 1e-9))
     assert res.top_speed == v.max() and res.min_speed == v.min()
+
+
+BRANDS = load_track("brands-hatch", "race", 2.0)
+
+
+@settings(max_examples=12, deadline=None)
+@given(mu=hst.floats(0.3, 2.5), lean=hst.floats(20.0, 70.0), drag=hst.booleans(),
+       mass=hst.floats(150.0, 320.0))
+def test_invariants_hold_for_any_machine_and_grip(mu, lean, drag, mass):
+    ch = dataclasses.replace(SETUP.chassis, rear_mass=mass - SETUP.chassis.front_mass)
+    setup = dataclasses.replace(SETUP, chassis=ch)
+    opts = LapOptions(friction_coefficient=mu, lean_limit=math.radians(lean), aerodynamic_drag=drag)
+    res = lap(setup, BRANDS, opts)
+    v, ay = res.speed, res.lat_accel
+    assert res.converged and res.track_name == "brands-hatch" and res.line == "race"
+    assert res.lap_time == pytest.approx(np.sum(res.step * 0.5 * (1 / v + 1 / np.roll(v, -1))), rel=1e-3)
+    assert np.all(np.abs(ay) <= max_lateral(setup, v, opts).value * (1 + 1e-9))
+    drive = np.maximum(max_drive(setup, v, ay, opts).value,
+                       max_drive(setup, np.maximum(v - 0.05, 0), ay, opts).value)
+    assert np.all(res.long_accel <= drive + 1e-3)
+    assert np.all(-res.long_accel <= max_brake(setup, v, ay, opts).value + 1e-3)
 
 
 @pytest.mark.parametrize("name, line", [("sepang", "race"), ("brands-hatch", "centre")])
