@@ -205,6 +205,8 @@ def _cmd_lap(args) -> str:
     if args.mu is not None:
         changes["friction_coefficient"] = args.mu
     if args.lean_limit_deg is not None:
+        if not (math.isfinite(args.lean_limit_deg) and 5.0 <= args.lean_limit_deg <= 70.0):
+            raise ValidationError(f"--lean-limit-deg {args.lean_limit_deg:g}: allowed 5 to 70 deg")
         changes["lean_limit"] = math.radians(args.lean_limit_deg)
     res = lap(setup, track, LapOptions(**changes))
     if args.summary:
