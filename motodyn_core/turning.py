@@ -31,7 +31,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from .errors import ValidationError
-from .machine import mass_properties
+from .machine import front_frame_centre, mass_properties
 from .setup import Setup
 
 __all__ = ["REASONS", "TurningResult", "turn_published", "turn_corrected", "turn", "turn_reference",
@@ -45,8 +45,9 @@ REASONS = ("",
            "steering angle must be above 0 and within the steering lock",
            "no steady turn: the tyres' sideslips leave no positive turn radius",
            "no steady turn: the roll balance has no solution (centre of gravity past the turn centre)",
-           "no steady turn found: the solver did not converge")
-_ROLL, _STEER, _RADIUS, _BALANCE, _SOLVER = 1, 2, 3, 4, 5
+           "no steady turn found: the solver did not converge",
+           "no steady turn: a wheel lifts (its load would be negative)")
+_ROLL, _STEER, _RADIUS, _BALANCE, _SOLVER, _LIFT = 1, 2, 3, 4, 5, 6
 
 
 @dataclass(frozen=True)
@@ -240,56 +241,107 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
 
 # ---------------------------------------------------------------- corrected
 
-def _kinematics(c, phi, delta):
-    """Kinematic steering angle Delta and front camber beta (MODEL.md 5.4), exact."""
+def _geometry(setup: Setup, phi, delta) -> dict:
+    """The steered, rolled machine at every (phi, delta) (docs/model/turning.md 2).
+
+    Rear-frame axes with the origin at the rear contact: x along the rear frame's heading, y to
+    the left (towards the turn centre), z up; the machine is rolled by phi about x, towards +y.
+    The front frame is turned by delta about the steering axis, which meets the ground the
+    trail a ahead of the unsteered front contact, tilted back by the caster. The front wheel is
+    a thin disc; its contact point is its lowest point, put on the road (pitch is neglected).
+    """
+    c, p = setup.chassis, setup.vehicle.wheelbase
+    mp = mass_properties(setup)
+    rf, a = mp.front_wheel_radius, c.trail
     se, ce = math.sin(c.caster), math.cos(c.caster)
-    kin = np.arctan(np.sin(delta) * ce / (np.cos(phi) * np.cos(delta) - np.sin(phi) * np.sin(delta) * se))
-    beta = np.arcsin(np.clip(np.cos(delta) * np.sin(phi) + np.cos(phi) * np.sin(delta) * se, -1, 1))
-    return kin, beta
+    sd, cd, sp, cp = np.sin(delta), np.cos(delta), np.sin(phi), np.cos(phi)
+
+    def turned(vx, vy, vz):
+        # Rodrigues' rotation by delta about s0 = (-sin eps, 0, cos eps), then the roll.
+        dot = (-se * vx + ce * vz) * (1 - cd)
+        ux = vx * cd - ce * vy * sd - se * dot
+        uy = vy * cd + (ce * vx + se * vz) * sd
+        uz = vz * cd - se * vy * sd + ce * dot
+        return ux, uy * cp + uz * sp, -uy * sp + uz * cp
+
+    nx, ny, nz = turned(0.0, 1.0, 0.0)                     # front axle
+    wx, wy, wz = turned(-a, 0.0, rf)                       # wheel centre, from the axis point
+    wx = wx + p + a
+    cb = np.sqrt(nx * nx + ny * ny)                        # cos(beta)
+    xc = wx + rf * nz * nx / cb                            # lowest point of the disc
+    yc = wy + rf * nz * ny / cb
+    fx, fy, fz = front_frame_centre(c, p, delta)
+    return dict(phi=phi, cp=cp, kin=np.arctan2(-nx, ny), beta=np.arcsin(np.clip(-nz, -1, 1)), nx=nx, ny=ny, nz=nz,
+                xc=xc, yc=yc, sx=-se + 0 * phi, sy=ce * sp, sz=ce * cp,
+                xf=fx + 0 * phi, yf=fy * cp + fz * sp, zf=-fy * sp + fz * cp,
+                yr=c.rear_cg_height * sp, zr=c.rear_cg_height * cp)
 
 
-def _state(setup: Setup, phi, kin, lam_f, lam_r):
-    """Everything that follows from the sideslips by the equilibrium equations.
+def _take(geo: dict, idx) -> dict:
+    return {k: v[idx] for k, v in geo.items()}
 
-    Radius from geometry (5.4), yaw rate from the roll balance with gyroscopics
-    (5.6), F_sf from the yaw equation (5.2), F_sr from the Y equation.
+
+def _state(setup: Setup, geo: dict, lam_f, lam_r) -> dict:
+    """Everything that follows from the sideslips by the balance of the whole machine.
+
+    The radius from the front contact's velocity (its direction is the front wheel's heading
+    less lambda_f); Omega^2 and N_f from the roll and pitch balances (both linear in them);
+    F_sf from the yaw balance, F_sr, S and N_r from the three force balances
+    (docs/model/turning.md 3).
     """
     c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
-    g, p, m, h, b = v.gravity, v.wheelbase, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
+    g, mr, mf, m = v.gravity, c.rear_mass, c.front_mass, mp.mass
+    kin, xc, yc = geo["kin"], geo["xc"], geo["yc"]
+    # First moments of mass about the rear contact, and the products that the moments need.
+    smx = mr * c.rear_cg_from_rear + mf * geo["xf"]
+    smy = mr * geo["yr"] + mf * geo["yf"]
+    smz = mr * geo["zr"] + mf * geo["zf"]
+    qzx = mr * geo["zr"] * c.rear_cg_from_rear + mf * geo["zf"] * geo["xf"]
+    qzy = mr * geo["zr"] * geo["yr"] + mf * geo["zf"] * geo["yf"]
+    ka = 0.5 * v.air_density * v.drag_area
+    sk, ck = np.sin(kin), np.cos(kin)
+    cp = geo["cp"]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        rcr = p / (np.tan(kin - lam_f) * np.cos(lam_r) + np.sin(lam_r))
-        xr = -rcr * np.sin(lam_r)
-        yr = -rcr * np.cos(lam_r)
-        xg, yg = b + xr, h * np.sin(phi) + yr
-        rg = -yg
-        r_front = np.hypot(p + xr, yr)
-        righting = np.cos(phi) * (m * h * rg + c.rear_wheel_inertia * rcr / mp.rear_wheel_radius
-                                  + c.front_wheel_inertia * r_front / mp.front_wheel_radius)
-        omega2 = m * g * h * np.sin(phi) / righting
-        speed2 = omega2 * rcr ** 2
-        fa = 0.5 * v.air_density * v.drag_area * speed2
-        fsf = (m * omega2 * (xr * yg - yr * xg) + fa * (yr - yg)) / (p * np.cos(kin))
-        fsr = m * omega2 * rg - fsf * np.cos(kin)
-    return dict(rcr=rcr, xr=xr, yr=yr, xg=xg, yg=yg, rg=rg, r_front=r_front, omega2=omega2,
-                fa=fa, fsf=fsf, fsr=fsr)
+        tn = np.tan(kin - lam_f)
+        slr, clr = np.sin(lam_r), np.cos(lam_r)
+        rcr = (xc + yc * tn) / (tn * clr + slr)
+        xr, yr = -rcr * slr, -rcr * clr
+        ahead = rcr * clr - yc                             # front contact's forward speed / Omega
+        d_f = ahead * ck + (xc + xr) * sk                  # ... along the front wheel's heading
+        d_r = rcr * clr
+        gyro_x = c.rear_wheel_inertia * d_r * cp / mp.rear_wheel_radius \
+            + c.front_wheel_inertia * d_f * geo["ny"] / mp.front_wheel_radius
+        gyro_y = c.front_wheel_inertia * d_f * geo["nx"] / mp.front_wheel_radius
+        # Roll:  Omega^2 a1 + y_c N_f = g S_y;  pitch:  Omega^2 b1 - x_c N_f = -g S_x.
+        a1 = gyro_x - (yr * smz + qzy)
+        b1 = xr * smz + qzx - ka * rcr ** 2 * smz / m - c.rear_product_inertia * cp - gyro_y
+        det = -a1 * xc - yc * b1
+        omega2 = g * (yc * smx - xc * smy) / det
+        nf = -g * (a1 * smx + b1 * smy) / det
+        fa = ka * omega2 * rcr ** 2
+        fsf = -(omega2 * (yr * smx - xr * smy) + fa * smy / m) / (xc * ck + yc * sk)
+        fsr = -fsf * ck - omega2 * (m * yr + smy)
+        thrust = fsf * sk - omega2 * (m * xr + smx) + fa
+    return dict(rcr=rcr, xr=xr, yr=yr, ahead=ahead, d_f=d_f, omega2=omega2, nf=nf, fa=fa, fsf=fsf,
+                fsr=fsr, thrust=thrust, smx=smx, smy=smy, smz=smz)
 
 
-def _residual(setup, phi, kin, beta, lam_f, lam_r):
+def _residual(setup, geo, lam_f, lam_r):
     """Tyre-law residuals (K_lambda lambda + K_phi gamma - F_s) / (m g), and the state."""
     c = setup.chassis
-    st = _state(setup, phi, kin, lam_f, lam_r)
-    scale = c.rear_mass * setup.vehicle.gravity
-    r1 = (c.front_cornering_stiffness * lam_f + c.front_camber_stiffness * beta - st["fsf"]) / scale
-    r2 = (c.rear_cornering_stiffness * lam_r + c.rear_camber_stiffness * phi - st["fsr"]) / scale
-    good = np.isfinite(r1) & np.isfinite(r2) & (st["rcr"] > 0) & (st["omega2"] > 0) & (st["rg"] > 0)
+    st = _state(setup, geo, lam_f, lam_r)
+    scale = mass_properties(setup).mass * setup.vehicle.gravity
+    r1 = (c.front_cornering_stiffness * lam_f + c.front_camber_stiffness * geo["beta"] - st["fsf"]) / scale
+    r2 = (c.rear_cornering_stiffness * lam_r + c.rear_camber_stiffness * geo["phi"] - st["fsr"]) / scale
+    good = (np.isfinite(r1) & np.isfinite(r2) & (st["rcr"] > 0) & (st["omega2"] > 0)
+            & (st["ahead"] > 0) & (st["d_f"] > 0))
     return r1, r2, good, st
 
 
-def _newton(setup, phi, kin, beta, tol, max_iter):
-    """Vectorized Newton on (lambda_f, lambda_r) with a finite-difference Jacobian."""
-    lf = np.zeros_like(phi)
-    lr = np.zeros_like(phi)
-    r1, r2, good, _ = _residual(setup, phi, kin, beta, lf, lr)
+def _newton(setup, geo, lf, lr, tol, max_iter):
+    """Vectorized Newton on (lambda_f, lambda_r) from (lf, lr), finite-difference Jacobian."""
+    lf, lr = lf.copy(), lr.copy()
+    r1, r2, good, _ = _residual(setup, geo, lf, lr)
     done = good & (np.maximum(np.abs(r1), np.abs(r2)) < tol)
     h = 1e-7
     it = 0
@@ -298,10 +350,10 @@ def _newton(setup, phi, kin, beta, tol, max_iter):
         if not act.any():
             break
         ia = np.flatnonzero(act)
-        p_, k_, b_, f_, r_ = phi[ia], kin[ia], beta[ia], lf[ia], lr[ia]
+        ga, f_, r_ = _take(geo, ia), lf[ia], lr[ia]
         a1, a2 = r1[ia], r2[ia]
-        f1, f2, _, _ = _residual(setup, p_, k_, b_, f_ + h, r_)
-        g1, g2, _, _ = _residual(setup, p_, k_, b_, f_, r_ + h)
+        f1, f2, _, _ = _residual(setup, ga, f_ + h, r_)
+        g1, g2, _, _ = _residual(setup, ga, f_, r_ + h)
         j11, j21 = (f1 - a1) / h, (f2 - a2) / h
         j12, j22 = (g1 - a1) / h, (g2 - a2) / h
         det = j11 * j22 - j12 * j21
@@ -311,7 +363,7 @@ def _newton(setup, phi, kin, beta, tol, max_iter):
         step = np.maximum(np.abs(df), np.abs(dr))
         shrink = np.where(step > 0.05, 0.05 / step, 1.0)
         lam = np.ones_like(df)
-        n1, n2, ng, nf_, nr_ = a1, a2, np.zeros(ia.size, bool), f_, r_
+        n1, n2, ng, nf_, nr_ = a1.copy(), a2.copy(), np.zeros(ia.size, bool), f_.copy(), r_.copy()
         # Backtrack where the full step leaves the domain or does not reduce the residual.
         pending = np.isfinite(df) & np.isfinite(dr)
         for _ in range(12):
@@ -320,27 +372,24 @@ def _newton(setup, phi, kin, beta, tol, max_iter):
             ip = np.flatnonzero(pending)
             tf = f_[ip] + lam[ip] * shrink[ip] * df[ip]
             tr = r_[ip] + lam[ip] * shrink[ip] * dr[ip]
-            t1, t2, tg, _ = _residual(setup, p_[ip], k_[ip], b_[ip], tf, tr)
+            t1, t2, tg, _ = _residual(setup, _take(ga, ip), tf, tr)
             better = tg & (np.maximum(np.abs(t1), np.abs(t2)) <
                            (1 - 1e-4 * lam[ip]) * np.maximum(np.abs(a1[ip]), np.abs(a2[ip])) + 1e-15)
             acc = ip[better]
-            n1, n2 = n1.copy(), n2.copy()
             n1[acc], n2[acc], ng[acc] = t1[better], t2[better], True
-            nf_, nr_ = nf_.copy(), nr_.copy()
             nf_[acc], nr_[acc] = tf[better], tr[better]
             pending[acc] = False
             lam[ip[~better]] *= 0.5
-        stalled = ~ng
         lf[ia], lr[ia] = nf_, nr_
         r1[ia], r2[ia] = n1, n2
         conv = ng & (np.maximum(np.abs(n1), np.abs(n2)) < tol)
         done[ia[conv]] = True
-        good[ia[stalled]] = False
+        good[ia[~ng]] = False
     return lf, lr, done, it
 
 
 def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: int = 40) -> TurningResult:
-    """The corrected steady-turning model (MODEL.md 5), vectorized.
+    """The corrected steady-turning model (docs/model/turning.md), vectorized.
 
     Parameters
     ----------
@@ -350,99 +399,132 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     steer : array_like
         Handlebar steering angle delta, in (0, steering lock]. [rad]
     tol : float
-        Convergence bound on both tyre-law residuals, relative to M_r g. [-]
+        Convergence bound on both tyre-law residuals, relative to m g. [-]
     max_iter : int
         Newton iterations at most.
 
+    Returns
+    -------
+    TurningResult
+        Arrays of the broadcast shape of ``roll`` and ``steer``.
+
     Notes
     -----
-    Given (lambda_f, lambda_r): R_cr = p / (tan(Delta - lambda_f) cos(lambda_r) + sin(lambda_r));
-    Omega^2 = m g h sin(phi) / (cos(phi) [m h R_G + I_wr R_cr/R_r + I_wf R_f'/R_f]) with
-    R_G = R_cr cos(lambda_r) - h sin(phi) and R_f' the front contact's distance from the centre;
-    F_sf = [m Omega^2 (X_r Y_G - Y_r X_G) + F_A (Y_r - Y_G)] / (p cos(Delta)); F_sr = m Omega^2 R_G
-    - F_sf cos(Delta). Newton solves F_sf = K_lf lambda_f + K_phif beta and F_sr = K_lr lambda_r +
-    K_phir phi. Then N_f = (m g b - I_XZ Omega^2 + F_A Z_G)/p with I_XZ = m X_G Z_G + I_xz cos(phi)
-    (5.3), and S from the X equation. Only the rear assembly's mass enters the vehicle balance
-    (5.8); the front assembly enters the steering balance (5.7).
+    The whole machine (rear frame with rider, front frame at its steered centre) in a steady
+    turn: weight, centrifugal force of both frames, drag at the combined centre, tyre forces at
+    the steered contacts, the rear frame's product of inertia and both wheels' spin angular
+    momentum turning at the yaw rate. Given the sideslips, the radius follows from the
+    kinematics and Omega^2, N_f, F_sf, F_sr, S and N_r from the six balances (roll and pitch
+    are linear in Omega^2 and N_f); Newton solves the two tyre laws F_sf = K_lf lambda_f +
+    K_phif beta, F_sr = K_lr lambda_r + K_phir phi. Points where Newton fails are solved again
+    by continuation in roll from 1 degree. docs/model/turning.md gives the equations.
     """
     phi_in, delta_in, phi, delta, ok, status = _inputs(setup, roll, steer)
     shape = phi.shape
     phi, delta = phi.ravel(), delta.ravel()
     okf, statusf = ok.ravel().copy(), status.ravel().copy()
-    kin, beta = _kinematics(setup.chassis, phi, delta)
-    lf, lr, done, iters = _newton(setup, phi, kin, beta, tol, max_iter)
-    _, _, good, st = _residual(setup, phi, kin, beta, lf, lr)
-    bad_radius = okf & ~(st["rcr"] > 0)
-    bad_balance = okf & ~bad_radius & ~((st["omega2"] > 0) & (st["rg"] > 0))
-    bad_solver = okf & ~bad_radius & ~bad_balance & ~(done & good)
-    statusf[bad_radius] = _RADIUS
-    statusf[bad_balance] = _BALANCE
-    statusf[bad_solver] = _SOLVER
-    okf &= ~(bad_radius | bad_balance | bad_solver)
-    vals = _outputs(setup, phi, delta, kin, beta, lf, lr, st)
+    geo = _geometry(setup, phi, delta)
+    zero = np.zeros_like(phi)
+    lf, lr, done, iters = _newton(setup, geo, zero, zero, tol, max_iter)
+    retry = np.flatnonzero(okf & ~done)
+    if retry.size:
+        lf[retry], lr[retry], done[retry], more = _continuation(setup, phi[retry], delta[retry], tol, max_iter)
+        iters += more
+    _, _, good, st = _residual(setup, geo, lf, lr)
+    statusf[okf & ~(done & good)] = _SOLVER
+    lifts = okf & done & good & ~((st["nf"] >= 0) & (st["nf"] <= mass_properties(setup).mass
+                                                       * setup.vehicle.gravity))
+    statusf[lifts] = _LIFT
+    okf &= statusf == 0
+    vals = _outputs(setup, geo, delta, lf, lr, st)
     vals = {k: np.asarray(x).reshape(shape) for k, x in vals.items()}
     return _finish("corrected", phi_in, delta_in, okf.reshape(shape), statusf.reshape(shape), vals, iters)
 
 
-def _outputs(setup, phi, delta, kin, beta, lf, lr, st) -> dict:
-    """Loads, thrust and the steering balance from a solved state (MODEL.md 5.3, 5.5, 5.7)."""
+def _continuation(setup, phi, delta, tol, max_iter, steps: int = 24):
+    """Newton by continuation in roll: from 1 degree to phi in ``steps``, each from the last."""
+    start = min(math.radians(1.0), 0.5 * float(phi.min()))
+    lf = np.zeros_like(phi)
+    lr = np.zeros_like(phi)
+    alive = np.ones(phi.shape, bool)
+    iters = 0
+    for t in np.linspace(0.0, 1.0, steps + 1):
+        ia = np.flatnonzero(alive)
+        if not ia.size:
+            break
+        ph = start + t * (phi[ia] - start)
+        f, r, d, it = _newton(setup, _geometry(setup, ph, delta[ia]), lf[ia], lr[ia], tol, max_iter)
+        iters += it
+        lf[ia], lr[ia] = f, r
+        alive[ia[~d]] = False
+    return lf, lr, alive, iters
+
+
+def _outputs(setup, geo, delta, lf, lr, st) -> dict:
+    """Loads, thrust and the steering balance from a solved state (docs/model/turning.md 4)."""
     c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
-    g, p, m, h, b = v.gravity, v.wheelbase, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
-    se, ce = math.sin(c.caster), math.cos(c.caster)
+    g, p, m = v.gravity, v.wheelbase, mp.mass
+    kin, beta = geo["kin"], geo["beta"]
+    sx, sy, sz, nx, ny = geo["sx"], geo["sy"], geo["sz"], geo["nx"], geo["ny"]
     with np.errstate(invalid="ignore", over="ignore"):
-        omega = np.sqrt(st["omega2"])
-        zg = -h * np.cos(phi)
-        ixz = m * st["xg"] * zg + c.rear_product_inertia * np.cos(phi)
-        nf = (m * g * b - ixz * st["omega2"] + st["fa"] * zg) / p
-        nr = m * g - nf
-        thrust = st["fsf"] * np.sin(kin) - m * st["xg"] * st["omega2"] + st["fa"]
-        an = mp.front_wheel_radius * (np.cos(phi) * np.cos(delta) * se - np.sin(phi) * np.sin(delta)) \
-            / np.cos(beta) - c.fork_offset(mp.front_wheel_radius)
-        tyre = (st["fsf"] * np.cos(beta) - nf * np.sin(beta)) * an
-        # Front wheel spin axis (z up): the body y axis turned by delta about the steering axis, then rolled.
-        sd, cd, sp, cp = np.sin(delta), np.cos(delta), np.sin(phi), np.cos(phi)
-        n_x = -ce * sd
-        n_y = cd * cp - se * sd * sp
-        spin = omega * st["r_front"] / mp.front_wheel_radius
-        gyro = c.front_wheel_inertia * spin * omega * (cp * cd * se - sp * sd)
-        weight = -c.front_cg_offset * c.front_mass * g * np.sin(beta)
-        # Front assembly centre: on the steering axis at height h_f, e ahead of it (body frame, z up).
-        x_b = p + c.trail - c.front_cg_height * se / ce + c.front_cg_offset * ce * cd
-        y_b = c.front_cg_offset * sd
-        z_b = c.front_cg_height + c.front_cg_offset * se * cd
-        gx = st["xr"] + x_b
-        gy = st["yr"] + y_b * cp + z_b * sp
-        centrifugal = -c.front_cg_offset * c.front_mass * st["omega2"] * (gx * n_x + gy * n_y)
+        omega2 = st["omega2"]
+        omega = np.sqrt(omega2)
+        nf, fsf = st["nf"], st["fsf"]
+        # Moments about the steering axis (unit s, through the point on the ground a ahead of the
+        # unsteered front contact) of the forces on the front assembly; the rider's torque
+        # balances them: T = s . dH/dt - s . M.
+        cx, cy = geo["xc"] - p - c.trail, geo["yc"]
+        fx, fy, fz = -fsf * np.sin(kin), fsf * np.cos(kin), nf
+        tyre = -(sx * (cy * fz) + sy * (-cx * fz) + sz * (cx * fy - cy * fx))
+        gx, gy, gz = geo["xf"] - p - c.trail, geo["yf"], geo["zf"]
+        wgt = c.front_mass * g
+        weight = -(sx * gy - sy * gx) * -wgt
+        qx = c.front_mass * omega2 * (st["xr"] + geo["xf"])
+        qy = c.front_mass * omega2 * (st["yr"] + geo["yf"])
+        centrifugal = -(sx * (-gz * qy) + sy * (gz * qx) + sz * (gx * qy - gy * qx))
+        gyro = omega2 * c.front_wheel_inertia * st["d_f"] / mp.front_wheel_radius * (-sx * ny + sy * nx)
+        # Normal trail: the contact's distance from the steering axis, normal to the wheel plane's
+        # line of the axis, positive behind it ((c x s) . n).
+        an = (cy * sz) * nx + (-cx * sz) * ny + (cx * sy - cy * sx) * geo["nz"]
     return dict(front_sideslip=lf, rear_sideslip=lr, kinematic_steer=kin, effective_steer=kin - lf + lr,
-                radius=st["rcr"], speed=omega * st["rcr"], yaw_rate=omega, cg_x=st["xg"], cg_y=st["yg"],
-                cg_z=zg, drag=st["fa"], front_load=nf, rear_load=nr, front_lateral=st["fsf"],
-                rear_lateral=st["fsr"], thrust=thrust, normal_trail=an, front_camber=beta,
-                torque=tyre + gyro + weight + centrifugal, torque_tyre=tyre, torque_gyro=gyro,
-                torque_weight=weight, torque_centrifugal=centrifugal)
+                radius=st["rcr"], speed=omega * st["rcr"], yaw_rate=omega, cg_x=st["xr"] + st["smx"] / m,
+                cg_y=st["yr"] + st["smy"] / m, cg_z=-st["smz"] / m, drag=st["fa"], front_load=nf,
+                rear_load=m * g - nf, front_lateral=fsf, rear_lateral=st["fsr"], thrust=st["thrust"],
+                normal_trail=an, front_camber=beta, torque=tyre + gyro + weight + centrifugal,
+                torque_tyre=tyre, torque_gyro=gyro, torque_weight=weight, torque_centrifugal=centrifugal)
 
 
 def turn_reference(setup: Setup, roll: float, steer: float) -> TurningResult:
     """The corrected model solved point by point with :func:`scipy.optimize.root`.
 
-    Slow; it exists to check :func:`turn_corrected` and to benchmark it.
+    Slow; it exists to benchmark :func:`turn_corrected` (the tests check the model against a
+    balance and a solve of their own).
+
+    Parameters
+    ----------
+    setup : Setup
+    roll : float
+        Roll angle phi. [rad]
+    steer : float
+        Steering angle delta. [rad]
     """
     from scipy.optimize import root
 
     phi = np.array([float(roll)])
     delta = np.array([float(steer)])
-    kin, beta = _kinematics(setup.chassis, phi, delta)
+    geo = _geometry(setup, phi, delta)
 
     def fun(x):
-        r1, r2, _, _ = _residual(setup, phi, kin, beta, np.array([x[0]]), np.array([x[1]]))
+        r1, r2, _, _ = _residual(setup, geo, np.array([x[0]]), np.array([x[1]]))
         return [r1[0], r2[0]]
 
     sol = root(fun, [0.0, 0.0], method="hybr", options={"xtol": 1e-13})
     lf, lr = np.array([sol.x[0]]), np.array([sol.x[1]])
-    r1, r2, good, st = _residual(setup, phi, kin, beta, lf, lr)
+    r1, r2, good, st = _residual(setup, geo, lf, lr)
     # hybr may report a stall at an xtol it cannot reach although the residual vanished.
     ok = np.array(bool(good[0] and max(abs(r1[0]), abs(r2[0])) < 1e-11))
     status = np.array(0 if ok else _SOLVER, dtype=np.int8)
-    vals = {k: x[0] for k, x in _outputs(setup, phi, delta, kin, beta, lf, lr, st).items()}
+    vals = {k: x[0] for k, x in _outputs(setup, geo, delta, lf, lr, st).items()}
     return _finish("corrected", np.asarray(float(roll)), np.asarray(float(steer)), ok, status, vals,
                    int(sol.nfev))
 
