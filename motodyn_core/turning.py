@@ -271,77 +271,98 @@ def _geometry(setup: Setup, phi, delta) -> dict:
     xc = wx + rf * nz * nx / cb                            # lowest point of the disc
     yc = wy + rf * nz * ny / cb
     fx, fy, fz = front_frame_centre(c, p, delta)
-    return dict(phi=phi, cp=cp, kin=np.arctan2(-nx, ny), beta=np.arcsin(np.clip(-nz, -1, 1)), nx=nx, ny=ny, nz=nz,
-                xc=xc, yc=yc, sx=-se + 0 * phi, sy=ce * sp, sz=ce * cp,
-                xf=fx + 0 * phi, yf=fy * cp + fz * sp, zf=-fy * sp + fz * cp,
+    return dict(phi=phi, cp=cp, kin=np.arctan2(-nx, ny), beta=np.arcsin(np.clip(-nz, -1, 1)),
+                nx=nx, ny=ny, nz=nz, xc=xc, yc=yc, sx=np.full_like(phi, -se), sy=ce * sp, sz=ce * cp,
+                xf=np.broadcast_to(fx, phi.shape), yf=fy * cp + fz * sp, zf=-fy * sp + fz * cp,
                 yr=c.rear_cg_height * sp, zr=c.rear_cg_height * cp)
 
 
-def _take(geo: dict, idx) -> dict:
-    return {k: v[idx] for k, v in geo.items()}
+def _take(arrays: dict, idx) -> dict:
+    if idx.size == arrays["kin"].size:
+        return arrays
+    return {k: v[idx] if isinstance(v, np.ndarray) else v for k, v in arrays.items()}
 
 
-def _state(setup: Setup, geo: dict, lam_f, lam_r) -> dict:
+def _coefficients(setup: Setup, geo: dict) -> dict:
+    """What the balance needs of each point's geometry, computed once per point.
+
+    First moments of mass about the rear contact S_x, S_y, S_z (rear frame plus front frame at
+    its steered centre), the products sum(m z x), sum(m z y), and the wheels' gyroscopic factors.
+    """
+    c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
+    g, mr, mf, m = v.gravity, c.rear_mass, c.front_mass, mp.mass
+    xc, yc, kin = geo["xc"], geo["yc"], geo["kin"]
+    sk, ck = np.sin(kin), np.cos(kin)
+    smx = mr * c.rear_cg_from_rear + mf * geo["xf"]
+    smy = mr * geo["yr"] + mf * geo["yf"]
+    smz = mr * geo["zr"] + mf * geo["zf"]
+    ka = 0.5 * v.air_density * v.drag_area
+    return dict(
+        mass=m, scale=m * g, gravity=g, drag_factor=ka, kin=kin, xc=xc, yc=yc, sk=sk, ck=ck, smx=smx, smy=smy, smz=smz,
+        qzx=mr * geo["zr"] * c.rear_cg_from_rear + mf * geo["zf"] * geo["xf"],
+        qzy=mr * geo["zr"] * geo["yr"] + mf * geo["zf"] * geo["yf"],
+        crx=c.rear_wheel_inertia * geo["cp"] / mp.rear_wheel_radius,
+        cfx=c.front_wheel_inertia * geo["nx"] / mp.front_wheel_radius,
+        cfy=c.front_wheel_inertia * geo["ny"] / mp.front_wheel_radius,
+        pxz=c.rear_product_inertia * geo["cp"], kz=ka * smz / m,
+        wnum=g * (yc * smx - xc * smy), yawarm=xc * ck + yc * sk,
+        camber_f=c.front_camber_stiffness * geo["beta"], camber_r=c.rear_camber_stiffness * geo["phi"])
+
+
+def _state(setup: Setup, k: dict, lam_f, lam_r, full: bool = False) -> dict:
     """Everything that follows from the sideslips by the balance of the whole machine.
 
     The radius from the front contact's velocity (its direction is the front wheel's heading
     less lambda_f); Omega^2 and N_f from the roll and pitch balances (both linear in them);
-    F_sf from the yaw balance, F_sr, S and N_r from the three force balances
-    (docs/model/turning.md 3).
+    F_sf from the yaw balance, F_sr from the lateral force balance; with ``full`` also N_f and
+    the thrust S (docs/model/turning.md 3).
     """
-    c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
-    g, mr, mf, m = v.gravity, c.rear_mass, c.front_mass, mp.mass
-    kin, xc, yc = geo["kin"], geo["xc"], geo["yc"]
-    # First moments of mass about the rear contact, and the products that the moments need.
-    smx = mr * c.rear_cg_from_rear + mf * geo["xf"]
-    smy = mr * geo["yr"] + mf * geo["yf"]
-    smz = mr * geo["zr"] + mf * geo["zf"]
-    qzx = mr * geo["zr"] * c.rear_cg_from_rear + mf * geo["zf"] * geo["xf"]
-    qzy = mr * geo["zr"] * geo["yr"] + mf * geo["zf"] * geo["yf"]
-    ka = 0.5 * v.air_density * v.drag_area
-    sk, ck = np.sin(kin), np.cos(kin)
-    cp = geo["cp"]
+    m, g, ka = k["mass"], k["gravity"], k["drag_factor"]
+    xc, yc, smx, smy, smz = k["xc"], k["yc"], k["smx"], k["smy"], k["smz"]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        tn = np.tan(kin - lam_f)
+        tn = np.tan(k["kin"] - lam_f)
         slr, clr = np.sin(lam_r), np.cos(lam_r)
         rcr = (xc + yc * tn) / (tn * clr + slr)
-        xr, yr = -rcr * slr, -rcr * clr
-        ahead = rcr * clr - yc                             # front contact's forward speed / Omega
-        d_f = ahead * ck + (xc + xr) * sk                  # ... along the front wheel's heading
-        d_r = rcr * clr
-        gyro_x = c.rear_wheel_inertia * d_r * cp / mp.rear_wheel_radius \
-            + c.front_wheel_inertia * d_f * geo["ny"] / mp.front_wheel_radius
-        gyro_y = c.front_wheel_inertia * d_f * geo["nx"] / mp.front_wheel_radius
+        xr, d_r = -rcr * slr, rcr * clr
+        yr = -d_r
+        ahead = d_r - yc                                   # front contact's forward speed / Omega
+        d_f = ahead * k["ck"] + (xc + xr) * k["sk"]        # ... along the front wheel's heading
         # Roll:  Omega^2 a1 + y_c N_f = g S_y;  pitch:  Omega^2 b1 - x_c N_f = -g S_x.
-        a1 = gyro_x - (yr * smz + qzy)
-        b1 = xr * smz + qzx - ka * rcr ** 2 * smz / m - c.rear_product_inertia * cp - gyro_y
-        det = -a1 * xc - yc * b1
-        omega2 = g * (yc * smx - xc * smy) / det
-        nf = -g * (a1 * smx + b1 * smy) / det
-        fa = ka * omega2 * rcr ** 2
-        fsf = -(omega2 * (yr * smx - xr * smy) + fa * smy / m) / (xc * ck + yc * sk)
-        fsr = -fsf * ck - omega2 * (m * yr + smy)
-        thrust = fsf * sk - omega2 * (m * xr + smx) + fa
-    return dict(rcr=rcr, xr=xr, yr=yr, ahead=ahead, d_f=d_f, omega2=omega2, nf=nf, fa=fa, fsf=fsf,
-                fsr=fsr, thrust=thrust, smx=smx, smy=smy, smz=smz)
+        a1 = k["crx"] * d_r + k["cfy"] * d_f - yr * smz - k["qzy"]
+        r2 = rcr * rcr
+        b1 = xr * smz + k["qzx"] - k["kz"] * r2 - k["pxz"] - k["cfx"] * d_f
+        det = -(a1 * xc + yc * b1)
+        omega2 = k["wnum"] / det
+        fa = ka * omega2 * r2
+        fsf = -(omega2 * (yr * smx - xr * smy) + fa * smy / m) / k["yawarm"]
+        fsr = -fsf * k["ck"] - omega2 * (m * yr + smy)
+    st = dict(rcr=rcr, xr=xr, yr=yr, ahead=ahead, d_f=d_f, omega2=omega2, fa=fa, fsf=fsf, fsr=fsr)
+    if full:
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            st["nf"] = -g * (a1 * smx + b1 * smy) / det
+            st["thrust"] = fsf * k["sk"] - omega2 * (m * xr + smx) + fa
+    return st
 
 
-def _residual(setup, geo, lam_f, lam_r):
+def _residual(setup, k, lam_f, lam_r, full: bool = False):
     """Tyre-law residuals (K_lambda lambda + K_phi gamma - F_s) / (m g), and the state."""
     c = setup.chassis
-    st = _state(setup, geo, lam_f, lam_r)
-    scale = mass_properties(setup).mass * setup.vehicle.gravity
-    r1 = (c.front_cornering_stiffness * lam_f + c.front_camber_stiffness * geo["beta"] - st["fsf"]) / scale
-    r2 = (c.rear_cornering_stiffness * lam_r + c.rear_camber_stiffness * geo["phi"] - st["fsr"]) / scale
+    st = _state(setup, k, lam_f, lam_r, full)
+    r1 = (c.front_cornering_stiffness * lam_f + k["camber_f"] - st["fsf"]) / k["scale"]
+    r2 = (c.rear_cornering_stiffness * lam_r + k["camber_r"] - st["fsr"]) / k["scale"]
     good = (np.isfinite(r1) & np.isfinite(r2) & (st["rcr"] > 0) & (st["omega2"] > 0)
             & (st["ahead"] > 0) & (st["d_f"] > 0))
     return r1, r2, good, st
 
 
-def _newton(setup, geo, lf, lr, tol, max_iter):
+#: Residual (relative to m g) accepted where Newton stalls at rounding. [-]
+_STALL = 1e-10
+
+
+def _newton(setup, k, lf, lr, tol, max_iter):
     """Vectorized Newton on (lambda_f, lambda_r) from (lf, lr), finite-difference Jacobian."""
     lf, lr = lf.copy(), lr.copy()
-    r1, r2, good, _ = _residual(setup, geo, lf, lr)
+    r1, r2, good, _ = _residual(setup, k, lf, lr)
     done = good & (np.maximum(np.abs(r1), np.abs(r2)) < tol)
     h = 1e-7
     it = 0
@@ -350,10 +371,10 @@ def _newton(setup, geo, lf, lr, tol, max_iter):
         if not act.any():
             break
         ia = np.flatnonzero(act)
-        ga, f_, r_ = _take(geo, ia), lf[ia], lr[ia]
+        ka_, f_, r_ = _take(k, ia), lf[ia], lr[ia]
         a1, a2 = r1[ia], r2[ia]
-        f1, f2, _, _ = _residual(setup, ga, f_ + h, r_)
-        g1, g2, _, _ = _residual(setup, ga, f_, r_ + h)
+        f1, f2, _, _ = _residual(setup, ka_, f_ + h, r_)
+        g1, g2, _, _ = _residual(setup, ka_, f_, r_ + h)
         j11, j21 = (f1 - a1) / h, (f2 - a2) / h
         j12, j22 = (g1 - a1) / h, (g2 - a2) / h
         det = j11 * j22 - j12 * j21
@@ -372,7 +393,7 @@ def _newton(setup, geo, lf, lr, tol, max_iter):
             ip = np.flatnonzero(pending)
             tf = f_[ip] + lam[ip] * shrink[ip] * df[ip]
             tr = r_[ip] + lam[ip] * shrink[ip] * dr[ip]
-            t1, t2, tg, _ = _residual(setup, _take(ga, ip), tf, tr)
+            t1, t2, tg, _ = _residual(setup, _take(ka_, ip), tf, tr)
             better = tg & (np.maximum(np.abs(t1), np.abs(t2)) <
                            (1 - 1e-4 * lam[ip]) * np.maximum(np.abs(a1[ip]), np.abs(a2[ip])) + 1e-15)
             acc = ip[better]
@@ -382,9 +403,14 @@ def _newton(setup, geo, lf, lr, tol, max_iter):
             lam[ip[~better]] *= 0.5
         lf[ia], lr[ia] = nf_, nr_
         r1[ia], r2[ia] = n1, n2
-        conv = ng & (np.maximum(np.abs(n1), np.abs(n2)) < tol)
+        res = np.maximum(np.abs(n1), np.abs(n2))
+        moved = np.maximum(np.abs(nf_ - f_), np.abs(nr_ - r_))
+        # Where Omega^2 grows without bound the residual's rounding exceeds tol: accept a point
+        # whose residual is below _STALL once Newton no longer moves it.
+        stall = (res < _STALL) & (~ng | (moved < 1e-13))
+        conv = (ng & (res < tol)) | stall
         done[ia[conv]] = True
-        good[ia[~ng]] = False
+        good[ia[~ng & ~stall]] = False
     return lf, lr, done, it
 
 
@@ -424,43 +450,80 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     phi, delta = phi.ravel(), delta.ravel()
     okf, statusf = ok.ravel().copy(), status.ravel().copy()
     geo = _geometry(setup, phi, delta)
+    k = _coefficients(setup, geo)
     zero = np.zeros_like(phi)
-    lf, lr, done, iters = _newton(setup, geo, zero, zero, tol, max_iter)
+    lf, lr, done, iters = _newton(setup, k, zero, zero, tol, max_iter)
     retry = np.flatnonzero(okf & ~done)
     if retry.size:
-        lf[retry], lr[retry], done[retry], more = _continuation(setup, phi[retry], delta[retry], tol, max_iter)
+        lf[retry], lr[retry], done[retry], more = _multistart(setup, _take(k, retry), tol, max_iter)
         iters += more
-    _, _, good, st = _residual(setup, geo, lf, lr)
+        if not done[retry].all() and phi.size > 1:
+            lf, lr, done, more = _from_neighbours(setup, k, lf, lr, done, okf, shape, tol, max_iter)
+            iters += more
+    _, _, good, st = _residual(setup, k, lf, lr, full=True)
     statusf[okf & ~(done & good)] = _SOLVER
     lifts = okf & done & good & ~((st["nf"] >= 0) & (st["nf"] <= mass_properties(setup).mass
                                                        * setup.vehicle.gravity))
     statusf[lifts] = _LIFT
     okf &= statusf == 0
-    vals = _outputs(setup, geo, delta, lf, lr, st)
+    vals = _outputs(setup, geo, k, lf, lr, st)
     vals = {k: np.asarray(x).reshape(shape) for k, x in vals.items()}
     return _finish("corrected", phi_in, delta_in, okf.reshape(shape), statusf.reshape(shape), vals, iters)
 
 
-def _continuation(setup, phi, delta, tol, max_iter, steps: int = 24):
-    """Newton by continuation in roll: from 1 degree to phi in ``steps``, each from the last."""
-    start = min(math.radians(1.0), 0.5 * float(phi.min()))
-    lf = np.zeros_like(phi)
-    lr = np.zeros_like(phi)
-    alive = np.ones(phi.shape, bool)
+#: Newton's starting sideslips (lambda_f, lambda_r) where the start from zero fails. [rad]
+_STARTS = np.array([(0.15 * i, 0.15 * j) for j in range(1, 9) for i in range(-6, 7, 2)])
+
+
+def _multistart(setup, k, tol, max_iter):
+    """Newton from every start in :data:`_STARTS`; of the solutions, the smallest sideslips."""
+    n, ns = k["kin"].size, len(_STARTS)
+    idx = np.repeat(np.arange(n), ns)
+    lf0 = np.tile(_STARTS[:, 0], n)
+    lr0 = np.tile(_STARTS[:, 1], n)
+    f, r, d, it = _newton(setup, _take(k, idx), lf0, lr0, tol, max_iter)
+    size = np.where(d, np.maximum(np.abs(f), np.abs(r)), np.inf).reshape(n, ns)
+    best = np.argmin(size, axis=1)
+    pick = np.arange(n) * ns + best
+    return f[pick], r[pick], np.isfinite(size[np.arange(n), best]), it
+
+
+def _from_neighbours(setup, k, lf, lr, done, todo, shape, tol, max_iter):
+    """Newton from each converged neighbour in the grid, until no point gains a solution.
+
+    ``todo`` marks the points still to solve; a point is tried once from each side's neighbour
+    (the neighbour's solution no longer changes once found).
+    """
+    lf, lr, done = lf.reshape(shape).copy(), lr.reshape(shape).copy(), done.reshape(shape).copy()
+    todo = todo.reshape(shape) & ~done
+    tried = {}
     iters = 0
-    for t in np.linspace(0.0, 1.0, steps + 1):
-        ia = np.flatnonzero(alive)
-        if not ia.size:
+    for _ in range(max(shape, default=0)):
+        gained = False
+        for axis in range(len(shape)):
+            for step in (1, -1):
+                src_done = np.roll(done, step, axis)
+                edge = [slice(None)] * len(shape)
+                edge[axis] = 0 if step == 1 else -1
+                src_done[tuple(edge)] = False
+                seen = tried.setdefault((axis, step), np.zeros(shape, bool))
+                cand = todo & ~done & src_done & ~seen
+                if not cand.any():
+                    continue
+                seen |= cand
+                ic = np.flatnonzero(cand)
+                f0 = np.roll(lf, step, axis).ravel()[ic]
+                r0 = np.roll(lr, step, axis).ravel()[ic]
+                f, r, d, it = _newton(setup, _take(k, ic), f0, r0, tol, max_iter)
+                iters += it
+                lf.ravel()[ic[d]], lr.ravel()[ic[d]], done.ravel()[ic[d]] = f[d], r[d], True
+                gained |= bool(d.any())
+        if not gained:
             break
-        ph = start + t * (phi[ia] - start)
-        f, r, d, it = _newton(setup, _geometry(setup, ph, delta[ia]), lf[ia], lr[ia], tol, max_iter)
-        iters += it
-        lf[ia], lr[ia] = f, r
-        alive[ia[~d]] = False
-    return lf, lr, alive, iters
+    return lf.ravel(), lr.ravel(), done.ravel(), iters
 
 
-def _outputs(setup, geo, delta, lf, lr, st) -> dict:
+def _outputs(setup, geo, k, lf, lr, st) -> dict:
     """Loads, thrust and the steering balance from a solved state (docs/model/turning.md 4)."""
     c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
     g, p, m = v.gravity, v.wheelbase, mp.mass
@@ -487,8 +550,8 @@ def _outputs(setup, geo, delta, lf, lr, st) -> dict:
         # line of the axis, positive behind it ((c x s) . n).
         an = (cy * sz) * nx + (-cx * sz) * ny + (cx * sy - cy * sx) * geo["nz"]
     return dict(front_sideslip=lf, rear_sideslip=lr, kinematic_steer=kin, effective_steer=kin - lf + lr,
-                radius=st["rcr"], speed=omega * st["rcr"], yaw_rate=omega, cg_x=st["xr"] + st["smx"] / m,
-                cg_y=st["yr"] + st["smy"] / m, cg_z=-st["smz"] / m, drag=st["fa"], front_load=nf,
+                radius=st["rcr"], speed=omega * st["rcr"], yaw_rate=omega, cg_x=st["xr"] + k["smx"] / m,
+                cg_y=st["yr"] + k["smy"] / m, cg_z=-k["smz"] / m, drag=st["fa"], front_load=nf,
                 rear_load=m * g - nf, front_lateral=fsf, rear_lateral=st["fsr"], thrust=st["thrust"],
                 normal_trail=an, front_camber=beta, torque=tyre + gyro + weight + centrifugal,
                 torque_tyre=tyre, torque_gyro=gyro, torque_weight=weight, torque_centrifugal=centrifugal)
@@ -513,18 +576,19 @@ def turn_reference(setup: Setup, roll: float, steer: float) -> TurningResult:
     phi = np.array([float(roll)])
     delta = np.array([float(steer)])
     geo = _geometry(setup, phi, delta)
+    k = _coefficients(setup, geo)
 
     def fun(x):
-        r1, r2, _, _ = _residual(setup, geo, np.array([x[0]]), np.array([x[1]]))
+        r1, r2, _, _ = _residual(setup, k, np.array([x[0]]), np.array([x[1]]))
         return [r1[0], r2[0]]
 
     sol = root(fun, [0.0, 0.0], method="hybr", options={"xtol": 1e-13})
     lf, lr = np.array([sol.x[0]]), np.array([sol.x[1]])
-    r1, r2, good, st = _residual(setup, geo, lf, lr)
+    r1, r2, good, st = _residual(setup, k, lf, lr, full=True)
     # hybr may report a stall at an xtol it cannot reach although the residual vanished.
     ok = np.array(bool(good[0] and max(abs(r1[0]), abs(r2[0])) < 1e-11))
     status = np.array(0 if ok else _SOLVER, dtype=np.int8)
-    vals = {k: x[0] for k, x in _outputs(setup, geo, delta, lf, lr, st).items()}
+    vals = {k: x[0] for k, x in _outputs(setup, geo, k, lf, lr, st).items()}
     return _finish("corrected", np.asarray(float(roll)), np.asarray(float(steer)), ok, status, vals,
                    int(sol.nfev))
 
