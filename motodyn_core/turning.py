@@ -7,17 +7,18 @@ column and a row). Outputs have the broadcast shape.
 ``"published"`` -- :func:`turn_published`, the listing of 2.1.2 as printed, with
     delta as the input the listing calls ``l`` (MODEL.md 4).
 
-``"corrected"`` -- :func:`turn_corrected`, MODEL.md 5: force-per-radian tyre law
-    with the front camber, exact kinematic steering angle, radius without double
-    counting, the yaw-consistent front force, the product of inertia, roll balance
-    with wheel gyroscopics, fork offset from the trail, and the rider's torque from
-    the front assembly's balance about the steering axis. The sideslips
-    (lambda_f, lambda_r) are the two unknowns left once every equilibrium is
+``"corrected"`` -- :func:`turn_corrected`, docs/model/turning.md (MODEL.md 5 and its
+    errata): force-per-radian tyre laws with the front camber, the exact steered geometry (the
+    front contact is the lowest point of the steered, rolled front wheel), the whole machine
+    (rear frame with rider and front frame at its steered centre) in all six balances, the rear
+    frame's product of inertia, both wheels' full gyroscopic moments, the fork offset from the
+    trail, and the rider's torque from the front assembly's balance about the steering axis.
+    The sideslips (lambda_f, lambda_r) are the two unknowns left once every balance is
     substituted; they are found by Newton iterations on whole arrays.
 
-Coordinates (Tables 7-8): origin C at the turn centre, X along the rear frame's
-heading, Y towards the centre, Z as the thesis's Z_G = -h cos(phi) implies; in
-the torque computation vectors use z up. Positive roll and steer turn towards +Y.
+Coordinates (Tables 7-8): origin C at the turn centre, X along the rear frame's heading, Y towards
+the centre; Z_G as the thesis's Z_G = -h cos(phi) implies (z down). Inside the corrected model
+vectors use rear-contact axes with z up. Positive roll and steer turn towards +Y.
 
 Points outside the domain, or where no steady turn exists, are masked: ``valid``
 is False, ``reason`` says why, and their numbers are NaN.
@@ -39,7 +40,10 @@ __all__ = ["REASONS", "TurningResult", "turn_published", "turn_corrected", "turn
 
 VARIANTS = ("published", "corrected")
 
-#: Why a point is masked, indexed by ``TurningResult.status`` (0: valid).
+#: Why a point is masked, indexed by ``TurningResult.status`` (0: valid). Indices are a public
+#: interface (append only). 3 is the published model's; 4 is no longer produced (the corrected
+#: model reports 5 where no solution is found, see docs/model/turning.md 5); 6 is the corrected
+#: model's lifted wheel.
 REASONS = ("",
            "roll angle must be between 0 and 90 degrees (0 is straight running: no turn)",
            "steering angle must be above 0 and within the steering lock",
@@ -75,7 +79,8 @@ class TurningResult:
     yaw_rate : ndarray
         Omega. [rad/s]
     cg_x, cg_y, cg_z : ndarray
-        X_G, Y_G, Z_G of Table 8. [m]
+        X_G, Y_G, Z_G of Table 8 (z down): the rear assembly's centre (published), the whole
+        machine's with the front frame at its steered centre (corrected). [m]
     drag : ndarray [N]
     front_load, rear_load : ndarray
         N_f, N_r. [N]
@@ -83,7 +88,9 @@ class TurningResult:
         F_sf, F_sr, positive towards the turn centre. [N]
     thrust : ndarray
         Driving force S that holds the speed. [N]
-    normal_trail : ndarray [m]
+    normal_trail : ndarray
+        Distance of the front contact from the steering axis, normal to the front wheel's
+        plane's line of the axis; positive behind the axis. [m]
     front_camber : ndarray
         beta. [rad]
     torque : ndarray
@@ -94,7 +101,8 @@ class TurningResult:
         gyroscopic moment, and the front assembly's weight and centrifugal force.
         Published: ``torque_tyre`` is M and the others are 0. [N m]
     iterations : int
-        Newton iterations used (0 for the closed-form published model).
+        Newton iterations used, summed over the fallback passes (0 for the closed-form
+        published model).
     """
 
     variant: str

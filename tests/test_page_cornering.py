@@ -1,5 +1,7 @@
 """AppTest: cornering page (issue 5)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -51,7 +53,11 @@ def test_csv_equals_core_and_masked_points_warn():
     assert download(at, "turn_csv_A") == to_csv(turning_columns(
         turn_corrected(ducati_848(), np.array([np.radians(30.0)])[:, None], np.asarray(steers())[None, :])))
     assert ref.valid.all()
-    at.slider(key="turn_roll").set_value(70.0).run()
+    # The corrected model has a steady turn over the whole slider range of the 848 (issue 14:
+    # its old masks at 70 degrees of roll were solver failures): steer past a 20 degree lock instead.
+    s = at.session_state["setup_A"]
+    at.session_state["setup_A"] = dataclasses.replace(
+        s, chassis=dataclasses.replace(s.chassis, steering_lock=np.radians(20.0)))
     at.slider(key="turn_steer").set_value((5.0, 30.0)).run()
     no_exception(at)
     assert "no steady turn" in at.warning[0].value
