@@ -450,8 +450,10 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     momentum turning at the yaw rate. Given the sideslips, the radius follows from the
     kinematics and Omega^2, N_f, F_sf, F_sr, S and N_r from the six balances (roll and pitch
     are linear in Omega^2 and N_f); Newton solves the two tyre laws F_sf = K_lf lambda_f +
-    K_phif beta, F_sr = K_lr lambda_r + K_phir phi. Points where Newton fails are solved again
-    by continuation in roll from 1 degree. docs/model/turning.md gives the equations.
+    K_phif beta, F_sr = K_lr lambda_r + K_phir phi, from zero sideslip; where that fails, from
+    the 56 starts of ``_STARTS`` and then (on grids) from every converged neighbour. A solution
+    with a negative wheel load is masked ("a wheel lifts"); where none is found, "no steady turn
+    found". docs/model/turning.md gives the equations and the masking.
     """
     phi_in, delta_in, phi, delta, ok, status = _inputs(setup, roll, steer)
     shape = phi.shape
@@ -470,12 +472,12 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
             iters += more
     _, _, good, st = _residual(setup, k, lf, lr, full=True)
     statusf[okf & ~(done & good)] = _SOLVER
-    lifts = okf & done & good & ~((st["nf"] >= 0) & (st["nf"] <= mass_properties(setup).mass
-                                                       * setup.vehicle.gravity))
+    rear_load = k["scale"] - st["nf"]
+    lifts = okf & done & good & ~((st["nf"] >= 0) & (rear_load >= 0))
     statusf[lifts] = _LIFT
     okf &= statusf == 0
     vals = _outputs(setup, geo, k, lf, lr, st)
-    vals = {k: np.asarray(x).reshape(shape) for k, x in vals.items()}
+    vals = {name: np.asarray(x).reshape(shape) for name, x in vals.items()}
     return _finish("corrected", phi_in, delta_in, okf.reshape(shape), statusf.reshape(shape), vals, iters)
 
 

@@ -238,3 +238,42 @@ def test_agrees_with_an_independent_reference_solve(roll_deg, steer_deg):
     got = [r.front_sideslip, r.rear_sideslip, r.radius, r.yaw_rate, r.front_load / mg, r.rear_load / mg,
            r.front_lateral / mg, r.rear_lateral / mg, r.thrust / mg]
     assert np.allclose(got, x, rtol=1e-8, atol=1e-10)
+
+
+def steering_torque(setup, r):
+    """The rider's torque from the front assembly's balance about the steering axis, by parts.
+
+    T = s . dH_f/dt - s . M: M the moment about the axis of the tyre forces at the contact and of
+    the front frame's weight and centrifugal force at its centre. [N m]
+    """
+    mc = Machine(setup, float(r.roll), float(r.steer))
+    c, g, om = mc.c, setup.vehicle.gravity, float(r.yaw_rate)
+    rear = float(r.radius) * np.array([-math.sin(float(r.rear_sideslip)), -math.cos(float(r.rear_sideslip)), 0.0])
+    s = mc.axis
+
+    def about_axis(force, point):
+        return s @ np.cross(point - mc.foot, force)
+
+    tyre = float(r.front_lateral) * mc.front_side + float(r.front_load) * Z
+    pos = rear + mc.front_centre
+    v_front = np.cross([0, 0, om], rear + mc.front_contact)
+    spin = (v_front @ mc.front_heading) / mc.rf
+    gyro = s @ np.cross([0, 0, om], c.front_wheel_inertia * spin * mc.front_axle)
+    return dict(torque_tyre=-about_axis(tyre, mc.front_contact),
+                torque_weight=-about_axis(np.array([0, 0, -c.front_mass * g]), mc.front_centre),
+                torque_centrifugal=-about_axis(c.front_mass * om ** 2 * np.array([pos[0], pos[1], 0.0]),
+                                               mc.front_centre),
+                torque_gyro=gyro)
+
+
+@settings(max_examples=25, deadline=None)
+@given(SETUPS, hst.floats(5, 60), hst.floats(0.5, 25))
+def test_rider_torque_balances_the_front_assembly(values, roll_deg, steer_deg):
+    s = random_setup(values)
+    r = turn_corrected(s, math.radians(roll_deg), math.radians(steer_deg))
+    if not r.valid:
+        return
+    parts = steering_torque(s, r)
+    for name, value in parts.items():
+        assert getattr(r, name) == pytest.approx(value, abs=1e-9), name
+    assert r.torque == pytest.approx(sum(parts.values()), abs=1e-9)
