@@ -463,13 +463,25 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     k = _coefficients(setup, geo)
     zero = np.zeros_like(phi)
     lf, lr, done, iters = _newton(setup, k, zero, zero, tol, max_iter)
-    retry = np.flatnonzero(okf & ~done)
-    if retry.size:
-        lf[retry], lr[retry], done[retry], more = _multistart(setup, _take(k, retry), tol, max_iter)
+    grid = phi.size > 1
+    if grid and (okf & ~done).any():
+        lf, lr, done, more = _from_neighbours(setup, k, lf, lr, done, okf, shape, tol, max_iter)
         iters += more
-        if not done[retry].all() and phi.size > 1:
-            lf, lr, done, more = _from_neighbours(setup, k, lf, lr, done, okf, shape, tol, max_iter)
-            iters += more
+    for _ in range(4):
+        # Multi-start where a solution is likeliest missed: every point of a single-point call,
+        # on grids the unsolved points next to a solved one (deep inside a region without a
+        # steady turn every start fails, at a cost of 56 Newton runs each).
+        retry = okf & ~done & (_next_to(done.reshape(shape)).ravel() if grid else True)
+        if not retry.any():
+            break
+        ir = np.flatnonzero(retry)
+        lf[ir], lr[ir], gained, more = _multistart(setup, _take(k, ir), tol, min(max_iter, 15))
+        done[ir] = gained
+        iters += more
+        if not gained.any() or not grid:
+            break
+        lf, lr, done, more = _from_neighbours(setup, k, lf, lr, done, okf, shape, tol, max_iter)
+        iters += more
     _, _, good, st = _residual(setup, k, lf, lr, full=True)
     statusf[okf & ~(done & good)] = _SOLVER
     rear_load = k["scale"] - st["nf"]
@@ -496,6 +508,19 @@ def _multistart(setup, k, tol, max_iter):
     best = np.argmin(size, axis=1)
     pick = np.arange(n) * ns + best
     return f[pick], r[pick], np.isfinite(size[np.arange(n), best]), it
+
+
+def _next_to(mask):
+    """True where a neighbour along any axis of the grid is True."""
+    out = np.zeros(mask.shape, bool)
+    for axis in range(mask.ndim):
+        for step in (1, -1):
+            shifted = np.roll(mask, step, axis)
+            edge = [slice(None)] * mask.ndim
+            edge[axis] = 0 if step == 1 else -1
+            shifted[tuple(edge)] = False
+            out |= shifted
+    return out
 
 
 def _from_neighbours(setup, k, lf, lr, done, todo, shape, tol, max_iter):
