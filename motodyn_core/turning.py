@@ -273,7 +273,7 @@ def _geometry(setup: Setup, phi, delta) -> dict:
         return ux, uy * cp + uz * sp, -uy * sp + uz * cp
 
     nx, ny, nz = turned(0.0, 1.0, 0.0)                     # front axle
-    wx, wy, wz = turned(-a, 0.0, rf)                       # wheel centre, from the axis point
+    wx, wy, _ = turned(-a, 0.0, rf)                        # wheel centre, from the axis point
     wx = wx + p + a
     cb = np.sqrt(nx * nx + ny * ny)                        # cos(beta)
     xc = wx + rf * nz * nx / cb                            # lowest point of the disc
@@ -286,6 +286,7 @@ def _geometry(setup: Setup, phi, delta) -> dict:
 
 
 def _take(arrays: dict, idx) -> dict:
+    """The per-point arrays at ``idx`` (constants as they are)."""
     if idx.size == arrays["kin"].size:
         return arrays
     return {k: v[idx] if isinstance(v, np.ndarray) else v for k, v in arrays.items()}
@@ -306,7 +307,8 @@ def _coefficients(setup: Setup, geo: dict) -> dict:
     smz = mr * geo["zr"] + mf * geo["zf"]
     ka = 0.5 * v.air_density * v.drag_area
     return dict(
-        mass=m, scale=m * g, gravity=g, drag_factor=ka, kin=kin, xc=xc, yc=yc, sk=sk, ck=ck, smx=smx, smy=smy, smz=smz,
+        mass=m, scale=m * g, gravity=g, drag_factor=ka,
+        kin=kin, xc=xc, yc=yc, sk=sk, ck=ck, smx=smx, smy=smy, smz=smz,
         qzx=mr * geo["zr"] * c.rear_cg_from_rear + mf * geo["zf"] * geo["xf"],
         qzy=mr * geo["zr"] * geo["yr"] + mf * geo["zf"] * geo["yf"],
         crx=c.rear_wheel_inertia * geo["cp"] / mp.rear_wheel_radius,

@@ -98,7 +98,8 @@ def test_lateral_forces_point_into_the_turn(cor_sweep):
     # The tyres carry the whole machine's centrifugal force: about m g tan(phi) less the wheels'
     # gyroscopic share of the roll balance (a few per cent at these speeds), never more.
     m = C.rear_mass + C.front_mass
-    side = (r.front_lateral * np.cos(r.kinematic_steer) + r.rear_lateral) / (m * S.vehicle.gravity * math.tan(D30))
+    side = (r.front_lateral * np.cos(r.kinematic_steer) + r.rear_lateral) \
+        / (m * S.vehicle.gravity * math.tan(D30))
     assert np.all((side > 0.85) & (side < 1.0))
 
 
@@ -118,12 +119,14 @@ def test_torque_parts_vanish_in_their_limits():
     assert np.all(np.abs(base.torque_weight) > 1) and np.all(np.abs(base.torque_centrifugal) > 1)
     assert np.all(np.abs(base.torque_gyro) > 1)
     # No front offset e: the front assembly's centre is on the steering axis, no lever arm.
-    no_e = turn_corrected(dataclasses.replace(S, chassis=dataclasses.replace(C, front_cg_offset=0.0)), D30, steers)
+    no_e = turn_corrected(dataclasses.replace(S, chassis=dataclasses.replace(C, front_cg_offset=0.0)),
+                          D30, steers)
     assert no_e.valid.all()
     assert np.all(np.abs(no_e.torque_weight) < 1e-12) and np.all(np.abs(no_e.torque_centrifugal) < 1e-12)
     assert np.all(np.abs(no_e.torque_gyro) > 1)
     # No front wheel inertia: no gyroscopic torque, the other parts remain.
-    no_i = turn_corrected(dataclasses.replace(S, chassis=dataclasses.replace(C, front_wheel_inertia=0.0)), D30, steers)
+    no_i = turn_corrected(dataclasses.replace(S, chassis=dataclasses.replace(C, front_wheel_inertia=0.0)),
+                          D30, steers)
     assert no_i.valid.all()
     assert np.all(no_i.torque_gyro == 0) and np.all(np.abs(no_i.torque_weight) > 1)
     # Without any wheel spin the roll balance is the point masses' alone: a faster turn.

@@ -248,7 +248,8 @@ def steering_torque(setup, r):
     """
     mc = Machine(setup, float(r.roll), float(r.steer))
     c, g, om = mc.c, setup.vehicle.gravity, float(r.yaw_rate)
-    rear = float(r.radius) * np.array([-math.sin(float(r.rear_sideslip)), -math.cos(float(r.rear_sideslip)), 0.0])
+    lam_r = float(r.rear_sideslip)
+    rear = float(r.radius) * np.array([-math.sin(lam_r), -math.cos(lam_r), 0.0])
     s = mc.axis
 
     def about_axis(force, point):
