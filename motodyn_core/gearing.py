@@ -1,32 +1,31 @@
 """Gearing analysis: speeds, thrust per gear, sprocket changes and sprocket grids.
 
-Built on the same driveline physics as :mod:`motodyn_core.rectilinear` (thesis
-Table 2: omega_engine = V / r * i_gear * i_primary * i_final), on the consistent machine
+Built on the driveline (:mod:`motodyn_core.driveline`, thesis Table 2: omega_engine = V / r *
+i_gear * i_primary * i_final) and the corrected acceleration model
+(:mod:`motodyn_core.acceleration_corrected`), on the consistent machine
 (:mod:`motodyn_core.machine`: the rolling radius is the rear tyre code's).
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
+from .acceleration import AccelerationOptions, body_of, road_load, traction_threshold, wheelie_threshold
+from .acceleration_corrected import gear_top_speeds, simulate_corrected_batch
+from .driveline import best_shift_speeds, overall_ratios, wheel_thrust
 from .errors import ValidationError
-from .rectilinear import (AccelerationOptions, _first_root, _forces, _omega_cap, _shift_speeds, _view,
-                          simulate_corrected_batch, traction_threshold, wheelie_threshold)
 from .setup import Setup
+from .units import RPM
 
 __all__ = ["GearingTable", "ThrustCurves", "SprocketChange", "gearing_table", "road_speed",
            "thrust_curves", "sprocket_change", "sprocket_grid"]
 
 
-def _ratios(setup: Setup, final_ratio=None) -> np.ndarray:
-    """omega_engine / V for each gear, shape (gears,) or final_ratio's shape + (gears,). [1/m]"""
-    tr = setup.transmission
-    final = tr.final_ratio if final_ratio is None else np.asarray(final_ratio, dtype=float)
-    return (np.asarray(tr.gear_ratios) * tr.primary_ratio * np.expand_dims(final, -1)
-            / setup.vehicle.rear_rolling_radius)
+def _ratios(setup: Setup) -> np.ndarray:
+    """omega_engine / V for each gear on the consistent machine, shape (gears,). [rad/m]"""
+    return overall_ratios(setup.transmission, body_of(setup, "corrected").rolling_radius)
 
 
 def road_speed(setup: Setup, engine_speed) -> np.ndarray:
@@ -44,7 +43,7 @@ def road_speed(setup: Setup, engine_speed) -> np.ndarray:
         Road speed. [m/s]
     """
     w = np.asarray(engine_speed, dtype=float)
-    r = _ratios(_view(setup, "corrected"))
+    r = _ratios(setup)
     return w[None, ...] / r.reshape((-1,) + (1,) * w.ndim)
 
 
@@ -91,20 +90,19 @@ def gearing_table(setup: Setup, options: AccelerationOptions | None = None) -> G
     the crossing of adjacent gears' thrust curves.
     """
     opts = options or AccelerationOptions()
-    setup = _view(setup, "corrected")
     tr = setup.transmission
     r = _ratios(setup)
     n = r.size
-    cap = _omega_cap(setup, opts)
-    top, found = _first_root(setup, opts, r, np.zeros(n, bool), np.full(n, 0.5), cap / r)
-    v_shift = np.append(_shift_speeds(setup, opts, r[None, :])[0], top[-1]) if n > 1 else top.copy()
+    top, rev_limited = gear_top_speeds(setup, opts)
+    v_shift = (np.append(best_shift_speeds(setup.engine, r[None, :], setup.engine.rev_limit,
+                                           opts.shift_speed)[0], top[-1]) if n > 1 else top.copy())
     w_at_shift = v_shift * r
     w_after = np.append(v_shift[:-1] * r[1:], w_at_shift[-1])
     return GearingTable(gear=np.arange(1, n + 1), gear_ratio=np.asarray(tr.gear_ratios),
-                        overall_ratio=r * setup.vehicle.rear_rolling_radius,
-                        speed_at_10000_rpm=(10000 * 2 * np.pi / 60) / r,
+                        overall_ratio=np.asarray([tr.overall_ratio(g) for g in range(1, n + 1)]),
+                        speed_at_10000_rpm=(10000 * RPM) / r,
                         speed_at_rev_limit=setup.engine.rev_limit / r,
-                        top_speed=top, rev_limited=~found, shift_speed=v_shift,
+                        top_speed=top, rev_limited=rev_limited, shift_speed=v_shift,
                         engine_speed_after_shift=w_after,
                         engine_speed_drop=w_at_shift - w_after)
 
@@ -151,16 +149,16 @@ def thrust_curves(setup: Setup, speed, options: AccelerationOptions | None = Non
         Driveline losses and friction coefficient are taken from here.
     """
     opts = options or AccelerationOptions()
-    setup = _view(setup, "corrected")
     v = np.asarray(speed, dtype=float)
     if v.ndim != 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v <= 0):
         raise ValidationError("speeds must be a non-empty list of positive finite numbers", field="speed")
     r = _ratios(setup)
-    raw = dataclasses.replace(opts, traction_limit=False, wheelie_limit=False, clutch_launch=False)
-    thrust, _, _ = _forces(setup, raw, v[None, :], r[:, None], np.zeros((r.size, 1), bool))
-    _, _, resistance = _forces(setup, raw, v, r[0], np.zeros(1, bool))
+    eta = setup.transmission.efficiency if opts.driveline_losses else 1.0
+    thrust, _, _ = wheel_thrust(setup.engine, v[None, :], r[:, None], efficiency=eta)
+    resistance = road_load(setup.vehicle, body_of(setup, "corrected").mass, v)
     traction = traction_threshold(setup, opts.friction_coefficient, consistent_loads=opts.consistent_loads)
-    shift = _shift_speeds(setup, opts, r[None, :])[0] if r.size > 1 else np.zeros(0)
+    shift = (best_shift_speeds(setup.engine, r[None, :], setup.engine.rev_limit, opts.shift_speed)[0]
+             if r.size > 1 else np.zeros(0))
     return ThrustCurves(speed=v, thrust=thrust, in_range=v[None, :] * r[:, None] <= setup.engine.rev_limit,
                         resistance=resistance, traction_limit=float(traction),
                         wheelie_limit=wheelie_threshold(setup, consistent_loads=opts.consistent_loads),

@@ -19,14 +19,10 @@ from typing import Any
 
 from .errors import ValidationError
 from .tyre import parse_tyre_code
+from .units import CV, RPM
 
 __all__ = ["Vehicle", "Published", "Engine", "Transmission", "Tyres", "Chassis", "Setup",
            "RPM", "CV", "SETUP_VERSION", "migrate_setup_dict", "setup_from_json", "setup_to_json"]
-
-#: One revolution per minute in rad/s.
-RPM = 2.0 * math.pi / 60.0
-#: One metric horsepower (CV) in W, as the thesis uses it (Table 2).
-CV = 735.5
 
 
 def _num(unit: str, lo: float, hi: float, doc: str, *, lo_open: bool = False,
@@ -182,9 +178,14 @@ class Published(_Params):
 class Engine(_Params):
     """Full-throttle power curve as breakpoints, linear in between (thesis 1.3, Table 1).
 
-    ``speeds`` are engine speeds [rad/s], strictly increasing; ``powers`` the power
-    at each [W]. Above the last breakpoint the last segment continues (the thesis
-    needs that, see MODEL.md section 2); the rev limiter caps the corrected model.
+    ``speeds`` are engine speeds [rad/s], strictly increasing; ``powers`` the power at each [W].
+    The curve must reach the rev limit (``rev_limit`` at most the last breakpoint), so the
+    corrected models, which stop the engine at the rev limit, never use power the curve does not
+    give. Outside the breakpoints (docs/model/rectilinear.md 2.2, :func:`motodyn_core.driveline.engine_power`):
+    below the first, the first breakpoint's torque is held; above the last, the last piece
+    continues down to zero power and no further (the thesis's results need Table 1's last piece
+    continued to about 14300 rpm); a model that would run the engine above the last breakpoint
+    of a curve whose last piece does not fall raises :class:`ValidationError`.
     """
 
     _section = "engine"
@@ -223,9 +224,16 @@ class Engine(_Params):
                      for i, v in enumerate(values))
 
     def _check(self) -> None:
-        if self.rev_limit <= self.speeds[0]:
-            self._fail("rev_limit", self.rev_limit, "rad/s", f"above {self.speeds[0]:g} rad/s",
+        lo, hi = self.speeds[0], self.speeds[-1]
+        allowed = f"above {lo:g} rad/s ({lo / RPM:.0f} rpm), at most {hi:g} rad/s ({hi / RPM:.0f} rpm)"
+        if self.rev_limit <= lo:
+            self._fail("rev_limit", self.rev_limit, "rad/s", allowed,
                        "the rev limit must lie above the first breakpoint")
+        if self.rev_limit > hi * (1.0 + 1e-12):
+            self._fail("rev_limit", self.rev_limit, "rad/s", allowed,
+                       f"the power curve ends at {hi / RPM:.0f} rpm, below the rev limit "
+                       f"{self.rev_limit / RPM:.0f} rpm; give the power at the rev limit "
+                       "(a breakpoint at or above it) or lower the limit")
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -12,14 +12,11 @@ import numpy as np
 
 from .gearing import GearingTable
 from .rectilinear import AccelerationRun, Metrics
-from .setup import RPM
 from .turning import TurningResult
+from .units import KMH, RPM
 
 __all__ = ["acceleration_columns", "turning_columns", "gearing_columns", "metrics_record",
            "to_csv", "KMH"]
-
-#: One km/h in m/s.
-KMH = 1.0 / 3.6
 
 
 def acceleration_columns(run: AccelerationRun) -> dict:

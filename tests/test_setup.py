@@ -157,11 +157,12 @@ def setups(draw):
     d["chassis"]["front_relaxation_length"] = draw(hst.floats(0.01, 2.0, **_finite))
     d["transmission"]["front_sprocket"] = draw(hst.integers(8, 30))
     d["transmission"]["rear_sprocket"] = draw(hst.integers(20, 80))
-    n = draw(hst.integers(2, 8))
-    speeds = sorted(draw(hst.sets(hst.floats(0, 2900, **_finite), min_size=n, max_size=n)))
+    n = draw(hst.integers(1, 7))
+    speeds = sorted(draw(hst.sets(hst.floats(0, 2000, **_finite), min_size=n, max_size=n)))
+    speeds.append(draw(hst.floats(speeds[-1] + 110, 3000, **_finite)))    # the curve reaches the limit
     d["engine"]["speeds"] = speeds
-    d["engine"]["powers"] = draw(hst.lists(hst.floats(1, 2e6, **_finite), min_size=n, max_size=n))
-    d["engine"]["rev_limit"] = draw(hst.floats(max(speeds[0] + 1, 100), 3000, **_finite))
+    d["engine"]["powers"] = draw(hst.lists(hst.floats(1, 2e6, **_finite), min_size=n + 1, max_size=n + 1))
+    d["engine"]["rev_limit"] = draw(hst.floats(max(speeds[0] + 1, 100), speeds[-1], **_finite))
     d["name"] = draw(hst.text(min_size=1, max_size=80))
     return Setup.from_dict(d)
 
