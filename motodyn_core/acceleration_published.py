@@ -133,7 +133,8 @@ def simulate_published(setup: Setup, gear: int, *, duration: float = 30.0, time_
     sol = solve_ivp(rhs, (0.0, t[-1]), [V0_PUBLISHED], method="DOP853", t_eval=t, rtol=rtol, atol=atol)
     if not sol.success:  # pragma: no cover - DOP853 does not fail on this smooth problem
         raise ValidationError(f"integration failed: {sol.message}")
-    speed = sol.y[0]
+    # The exact solution cannot cross the equilibrium it approaches; DOP853 may, by its error.
+    speed = np.minimum(sol.y[0], top)
     s = engine_power(eng, speed * ratio) / speed
     accel = (s - acc.road_load(v, m, speed)) / m
     code = np.where(np.abs(accel) < acc.EQUILIBRIUM_ACCEL, LIMITS.index("drag_equilibrium"),
