@@ -52,6 +52,23 @@ def test_preset_matches_table_9():
     assert (c.front_relaxation_length, c.rear_relaxation_length) == (0.244, 0.244)
 
 
+def test_power_curve_must_reach_the_rev_limit():
+    """Issue 14, 3: '0:10, 5000:50' with an 11000 rpm limit was silently continued to 98 CV at the
+    limit. Rejected, naming the field, both speeds in rpm and the remedy; a curve that ends at
+    or beyond the limit is accepted."""
+    d = json.loads(json.dumps(DUCATI_848))
+    d["engine"].update(speeds=[0.0, 5000 * RPM], powers=[10 * CV, 50 * CV])
+    with pytest.raises(ValidationError, match="ends at 5000 rpm, below the rev limit 11000 rpm; give the "
+                                              "power at the rev limit") as e:
+        Setup.from_dict(d)
+    assert e.value.field == "engine.rev_limit" and e.value.unit == "rad/s"
+    assert "at most 523.599 rad/s (5000 rpm)" in e.value.allowed
+    d["engine"]["rev_limit"] = 5000 * RPM
+    assert Setup.from_dict(d).engine.rev_limit == pytest.approx(5000 * RPM)
+    d["engine"].update(speeds=[0.0, 12000 * RPM], rev_limit=11000 * RPM)
+    assert Setup.from_dict(d).engine.speeds[-1] == pytest.approx(12000 * RPM)
+
+
 def test_overall_ratio_first_gear():
     assert ducati_848().transmission.overall_ratio(1) == pytest.approx(37 / 15 * 1.84 * 39 / 15)
 
@@ -88,6 +105,7 @@ def _with(path, value):
     ("engine.powers", [1000, -5, 3000, 2000], r"powers\[1\] = -5 W is out of range"),
     ("engine.powers", [1000, 2000], "one power per engine speed"),
     ("engine.rev_limit", 0, "rev_limit = 0"),
+    ("engine.rev_limit", 12000 * RPM, "power curve ends at 11000 rpm, below the rev limit 12000 rpm"),
     ("tyres.rear", "180/55", "tyres.rear: tyre code"),
     ("chassis.front_cornering_stiffness", -11200, "front_cornering_stiffness = -11200 N/rad"),
     ("chassis.rear_mass", -217.5, "rear_mass"),

@@ -70,10 +70,18 @@ def test_nan_in_array_rejected():
         tyre_size([180, np.nan], 55, 17)
 
 
-@given(hst.integers(50, 400), hst.integers(20, 120), hst.integers(8, 24))
-def test_tire_m_identities(w, a, d):
+@given(hst.integers(50, 399), hst.integers(20, 119), hst.integers(8, 23))
+def test_code_and_numbers_agree_and_sizes_order(w, a, d):
+    """Replaces the tire.m formulas restated line by line: the parsed code and the numeric entry
+    point give the same tyre (a parser that swapped or misread a field fails), and every
+    dimension grows with the number that should grow it and with nothing else."""
     t = parse_tyre_code(f"{w}/{a}-{d}")
-    assert t.diameter == pytest.approx(t.rim + 2 * t.height)
-    assert t.radius == pytest.approx(t.diameter / 2)
-    assert t.height == pytest.approx(a / 100 * w / 1000)
-    assert t.section_radius == pytest.approx(w / 2000)
+    n = tyre_size(w, a, d)
+    assert (t.width, t.height, t.rim, t.diameter, t.radius, t.section_radius) == \
+        pytest.approx((n.width, n.height, n.rim, n.diameter, n.radius, n.section_radius), rel=1e-15)
+    wider, taller, bigger = tyre_size(w + 1, a, d), tyre_size(w, a + 1, d), tyre_size(w, a, d + 1)
+    assert wider.radius > n.radius and taller.radius > n.radius and bigger.radius > n.radius
+    assert bigger.height == n.height and taller.rim == wider.rim == n.rim
+    assert wider.section_radius > n.section_radius == taller.section_radius == bigger.section_radius
+    # One rim inch adds 12.7 mm of radius (1 inch = 25.4 mm, ISO 4000-1); sidewalls do not change.
+    assert bigger.radius - n.radius == pytest.approx(0.0127, abs=1e-12)
