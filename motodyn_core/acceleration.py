@@ -68,8 +68,11 @@ def load_rolling(vehicle: Vehicle, consistent_loads: bool) -> float:
     return vehicle.rolling_coefficient if consistent_loads else TABLE4_ROLLING
 
 
-def front_load(vehicle: Vehicle, body: RigidBody, thrust, f: float):
-    """N_f = m g (b + f h)/p - S h/p (thesis Table 4, b from the rear contact). [N]; negative: a wheelie."""
+def front_load(vehicle: Vehicle, body, thrust, f: float):
+    """N_f = m g (b + f h)/p - S h/p (thesis Table 4, b from the rear contact). [N]; negative: a wheelie.
+
+    ``body`` is anything with ``mass``, ``cg_from_rear`` and ``cg_height`` (a RigidBody).
+    """
     mg = body.mass * vehicle.gravity
     return mg * (body.cg_from_rear + f * body.cg_height) / vehicle.wheelbase \
         - np.asarray(thrust) * body.cg_height / vehicle.wheelbase
@@ -142,7 +145,7 @@ def traction_threshold(setup: Setup, friction_coefficient: float, *, consistent_
 
 @dataclass(frozen=True, kw_only=True)
 class AccelerationOptions:
-    """Switches and parameters of the corrected launch model (MODEL.md 3).
+    """Switches and parameters of the corrected launch model (docs/model/rectilinear.md 3).
 
     Each extension defaults to on. :meth:`all_off` gives the published model.
 
@@ -255,12 +258,23 @@ class AccelerationRun:
     rolling_resistance : ndarray [N]
     engine_force : ndarray
         Driving force S at the rear contact (after any limit). [N]
-    front_load, rear_load : ndarray
-        Vertical loads; a negative front load is a wheelie. [N]
+    front_load : ndarray
+        Vertical load on the front wheel, N_f of Table 4; negative: a wheelie (reported by the
+        published model, and by the corrected one with its wheelie limit off). [N]
+    rear_load : ndarray
+        Vertical load on the rear wheel: m g - N_f (published, as printed: above the weight in
+        a wheelie); m g - max(N_f, 0) (corrected: never above the weight). [N]
     gear : ndarray of int
     engine_speed : ndarray [rad/s]
     limit : ndarray of str
         What governs the acceleration, one of :data:`LIMITS`.
+    top_speed : float
+        Speed the last gear reached tends to: its first drag equilibrium, or its rev-limited
+        speed; the run never exceeds it. [m/s]
+    top_speed_gear : int
+    top_speed_engine_speed : float [rad/s]
+    top_speed_limit : str
+        ``"drag_equilibrium"`` or ``"rev_limiter"``.
     """
 
     variant: str

@@ -146,11 +146,13 @@ def published_power(rpm, cv):
 
 @hst.composite
 def curves(draw):
-    """Power curves of 2 to 6 breakpoints with any shape: dips, plateaus, rising or falling ends."""
+    """Power curves of 2 to 6 breakpoints with any shape: dips, plateaus, rising or falling ends.
+    At least 10 CV, so that every equilibrium is approached to 1e-3 within the runs' 600 s (a
+    1 CV engine slipping its clutch settles near 3 m/s with a time constant of 200 s)."""
     n = draw(hst.integers(2, 6))
     rpm = sorted(draw(hst.sets(hst.integers(0, 14000), min_size=n, max_size=n)))
     assume(rpm[-1] >= 3000)
-    return rpm, draw(hst.lists(hst.floats(1.0, 250.0), min_size=n, max_size=n))
+    return rpm, draw(hst.lists(hst.floats(10.0, 250.0), min_size=n, max_size=n))
 
 
 @settings(max_examples=30, deadline=None)
