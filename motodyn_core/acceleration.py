@@ -5,6 +5,9 @@ The two models (docs/model/rectilinear.md) live in :mod:`motodyn_core.accelerati
 launch model with clutch, limits and shifts); :mod:`motodyn_core.rectilinear` is the one entry
 point to both. Each model reads its machine from :func:`motodyn_core.machine.rectilinear_body`:
 the thesis's Table 5 values (published) or the consistent machine (corrected).
+
+The functions here that are not in ``__all__`` (loads, root search, time grid, refusals) are
+shared by the two model modules and are not part of the public API.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 from .errors import ValidationError
 from .machine import RigidBody, rectilinear_body
 from .setup import Engine, Setup, Vehicle
-from .units import KMH, QUARTER_MILE, EIGHTH_MILE, RPM
+from .units import EIGHTH_MILE, KMH, QUARTER_MILE, RPM
 
 __all__ = ["AccelerationOptions", "AccelerationRun", "Metrics", "LIMITS", "VARIANTS",
            "compute_metrics", "traction_threshold", "wheelie_threshold", "road_load"]
@@ -33,11 +36,16 @@ TABLE4_ROLLING = 0.01
 EQUILIBRIUM_ACCEL = 0.05
 
 
-def body_of(setup: Setup, variant: str) -> RigidBody:
-    """The machine ``variant`` sees (:func:`motodyn_core.machine.rectilinear_body`), variant checked."""
+def check_variant(variant) -> None:
+    """Raise unless ``variant`` is one of :data:`VARIANTS`."""
     if variant not in VARIANTS:
         raise ValidationError(f"variant = {variant!r}: allowed {', '.join(VARIANTS)}",
                               field="variant", value=variant, allowed=", ".join(VARIANTS))
+
+
+def body_of(setup: Setup, variant: str) -> RigidBody:
+    """The machine ``variant`` sees (:func:`motodyn_core.machine.rectilinear_body`), variant checked."""
+    check_variant(variant)
     return rectilinear_body(setup, variant)
 
 

@@ -85,9 +85,19 @@ class GearingTable:
 def gearing_table(setup: Setup, options: AccelerationOptions | None = None) -> GearingTable:
     """Speeds per gear, top speed per gear and engine-speed drops at the shifts.
 
-    Top speeds use the corrected model's thrust with ``options`` (rev limiter,
-    driveline losses); shift points are the options' shift speed or, by default,
-    the crossing of adjacent gears' thrust curves.
+    Parameters
+    ----------
+    setup : Setup
+        The consistent machine's rolling radius, engine and transmission.
+    options : AccelerationOptions, optional
+        Rev limiter, driveline losses, limits and shift speed as in a corrected run.
+
+    Returns
+    -------
+    GearingTable
+        Top speeds from :func:`~motodyn_core.acceleration_corrected.gear_top_speeds`; shift
+        points the options' shift speed or, by default, the crossing of adjacent gears' thrust
+        curves (:func:`~motodyn_core.driveline.best_shift_speeds`).
     """
     opts = options or AccelerationOptions()
     tr = setup.transmission
@@ -191,8 +201,10 @@ def sprocket_change(setup: Setup, front_delta=0, rear_delta=0) -> SprocketChange
 
     Parameters
     ----------
+    setup : Setup
+        Its transmission's sprockets are the starting point.
     front_delta, rear_delta : array_like of int
-        Teeth added (negative: removed) at the front and rear sprockets.
+        Teeth added (negative: removed) at the front and rear sprockets. [teeth]
 
     Examples
     --------
@@ -215,7 +227,12 @@ def sprocket_grid(setup: Setup, fronts, rears, options: AccelerationOptions | No
 
     Parameters
     ----------
+    setup : Setup
+        Everything but the sprockets.
     fronts, rears : array_like of int, shape (nf,) and (nr,)
+        Front and rear tooth counts, at most 2500 pairs. [teeth]
+    options : AccelerationOptions, optional
+        The corrected model's options for every run.
 
     Returns
     -------

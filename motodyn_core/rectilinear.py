@@ -14,11 +14,12 @@ and thrust in :mod:`motodyn_core.driveline`. This module re-exports them under t
 
 from __future__ import annotations
 
-from .acceleration import (LIMITS, VARIANTS, AccelerationOptions, AccelerationRun, Metrics, body_of,
+from .acceleration import (LIMITS, VARIANTS, AccelerationOptions, AccelerationRun, Metrics, check_variant,
                            compute_metrics, traction_threshold, wheelie_threshold)
 from .acceleration_corrected import simulate_corrected, simulate_corrected_batch
 from .acceleration_published import simulate_published
 from .driveline import engine_power
+from .errors import ValidationError
 from .setup import Setup
 
 __all__ = ["AccelerationOptions", "AccelerationRun", "Metrics", "LIMITS", "VARIANTS",
@@ -51,9 +52,8 @@ def simulate(setup: Setup, variant: str, *, gear: int | None = None,
     ValidationError
         For an unknown variant, or a ``gear`` that contradicts ``options.start_gear``.
     """
-    body_of(setup, variant)   # checks the variant
+    check_variant(variant)
     if gear is not None and options is not None and variant == "corrected" and gear != options.start_gear:
-        from .errors import ValidationError
         raise ValidationError(f"gear = {gear!r} contradicts options.start_gear = {options.start_gear!r}; "
                               "give one of them", field="gear", value=gear,
                               allowed=f"{options.start_gear} (options.start_gear)")
