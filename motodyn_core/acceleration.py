@@ -380,6 +380,8 @@ def first_root(accel, v_lo, v_hi, nodes=None, n_scan=256):
     lo = grid[rows, np.maximum(j - 1, 0)]
     hi = grid[rows, j]
     for _ in range(60):
+        if np.all(hi - lo <= 2.0 * np.finfo(float).eps * np.abs(hi)):
+            break   # brackets at the resolution of a float
         mid = 0.5 * (lo + hi)
         pos = accel(mid[:, None])[:, 0] > 0.0
         lo = np.where(pos, mid, lo)
