@@ -67,7 +67,8 @@ def road_load(vehicle: Vehicle, mass: float, speed):
         The resistance, of speed's shape. [N]
     """
     v = np.asarray(speed, dtype=float)
-    r = 0.5 * vehicle.air_density * vehicle.drag_area * v ** 2 + vehicle.rolling_coefficient * mass * vehicle.gravity
+    r = (0.5 * vehicle.air_density * vehicle.drag_area * v ** 2
+         + vehicle.rolling_coefficient * mass * vehicle.gravity)
     return float(r) if r.ndim == 0 else r
 
 

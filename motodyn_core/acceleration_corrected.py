@@ -1,4 +1,6 @@
-"""The corrected launch model: clutch, traction and wheelie limits, rev limiter, shifts (docs/model/rectilinear.md 3).
+"""The corrected launch model: clutch, traction and wheelie limits, rev limiter, shifts.
+
+docs/model/rectilinear.md 3.
 
 The thesis's machine with clutch slip at launch, traction and wheelie limits, rev limiter,
 automatic shifts with a shift time, driveline efficiency and loads consistent with the motion
@@ -71,7 +73,8 @@ def _equation(setup: Setup, opts: AccelerationOptions) -> _Equation:
         vehicle=v, engine=setup.engine, mass=body.mass, cg_from_rear=body.cg_from_rear,
         cg_height=body.cg_height, rolling_radius=body.rolling_radius,
         efficiency=setup.transmission.efficiency if opts.driveline_losses else 1.0,
-        s_traction=acc.traction_force(v, body, opts.friction_coefficient, f) if opts.traction_limit else math.inf,
+        s_traction=(acc.traction_force(v, body, opts.friction_coefficient, f) if opts.traction_limit
+                    else math.inf),
         s_wheelie=acc.wheelie_force(v, body, f) if opts.wheelie_limit else math.inf,
         f_load=f, omega_cap=float(cap))
 

@@ -181,8 +181,8 @@ class Engine(_Params):
     ``speeds`` are engine speeds [rad/s], strictly increasing; ``powers`` the power at each [W].
     The curve must reach the rev limit (``rev_limit`` at most the last breakpoint), so the
     corrected models, which stop the engine at the rev limit, never use power the curve does not
-    give. Outside the breakpoints (docs/model/rectilinear.md 2.2, :func:`motodyn_core.driveline.engine_power`):
-    below the first, the first breakpoint's torque is held; above the last, the last piece
+    give. Outside the breakpoints (docs/model/rectilinear.md 2.2,
+    :func:`motodyn_core.driveline.engine_power`): below the first, the first breakpoint's torque is held; above the last, the last piece
     continues down to zero power and no further (the thesis's results need Table 1's last piece
     continued to about 14300 rpm); a model that would run the engine above the last breakpoint
     of a curve whose last piece does not fall raises :class:`ValidationError`.

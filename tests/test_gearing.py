@@ -72,7 +72,8 @@ def test_shift_points_are_the_crossings_of_table_1_thrust():
         gap = lambda v: table1_w(v * ratio(k + 1)) - table1_w(v * ratio(k))   # noqa: E731
         expect = brentq(gap, 0.3 * v_limit, v_limit) if gap(v_limit) > 0 else v_limit
         assert g.shift_speed[k - 1] == pytest.approx(expect, abs=0.0018 * v_limit)
-        assert g.engine_speed_after_shift[k - 1] == pytest.approx(expect * ratio(k + 1), abs=0.0018 * v_limit * ratio(k + 1))
+        after = g.engine_speed_after_shift[k - 1]
+        assert after == pytest.approx(expect * ratio(k + 1), abs=0.0018 * v_limit * ratio(k + 1))
     assert np.all(np.diff(g.engine_speed_drop[:-1]) < 0) and g.engine_speed_drop[-1] == 0
     # 1 -> 2 at the 11000 rpm limit lands at 11000 * ratio2 / ratio1 rpm.
     assert g.engine_speed_after_shift[0] / RPM == pytest.approx(11000 * (30 / 17) / (37 / 15))

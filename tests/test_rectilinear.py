@@ -69,7 +69,8 @@ def t95(run):
 
 
 def with_engine(setup, rpm, cv, rev_rpm=None):
-    eng = dataclasses.replace(setup.engine, speeds=tuple(x * RPM for x in rpm), powers=tuple(p * CV for p in cv),
+    eng = dataclasses.replace(setup.engine, speeds=tuple(x * RPM for x in rpm),
+                              powers=tuple(p * CV for p in cv),
                               rev_limit=(rev_rpm or rpm[-1]) * RPM)
     return dataclasses.replace(setup, engine=eng)
 
@@ -95,7 +96,7 @@ def test_below_the_first_breakpoint_the_torque_there_is_held():
 
 def test_curve_ending_below_the_rev_limit_is_rejected():
     """Issue 14, 3: '0:10, 5000:50' with an 11000 rpm limit was silently extended to 235 km/h."""
-    with pytest.raises(ValidationError, match="power curve ends at 5000 rpm, below the rev limit 11000 rpm") as e:
+    with pytest.raises(ValidationError, match="curve ends at 5000 rpm, below the rev limit 11000 rpm") as e:
         with_engine(SETUP, [0, 5000], [10, 50], rev_rpm=11000)
     assert e.value.field == "engine.rev_limit"
     assert with_engine(SETUP, [0, 5000], [10, 50], rev_rpm=5000).engine.rev_limit == pytest.approx(5000 * RPM)
@@ -140,7 +141,8 @@ def published_power(rpm, cv):
         w = np.asarray(w, dtype=float)
         inside = np.interp(w, x, y)
         below = y[0] * w / x[0] if x[0] > 0 else inside
-        return np.maximum(np.where(w > x[-1], y[-1] + slope * (w - x[-1]), np.where(w < x[0], below, inside)), 0)
+        above = y[-1] + slope * (w - x[-1])
+        return np.maximum(np.where(w > x[-1], above, np.where(w < x[0], below, inside)), 0)
     return power
 
 
@@ -337,7 +339,8 @@ def test_published_uses_the_setups_gravity():
     """Results change with g: the rolling resistance f_w m g sets the published top speed."""
     r = ratio(4, 0.316)
     for g in (9.0, 10.5):
-        top = first_zero(lambda v: table1_cv(v * r / RPM) * CV / v - K_DRAG * v ** 2 - 0.02 * 260 * g, 0.01, 120)
+        top = first_zero(lambda v: table1_cv(v * r / RPM) * CV / v - K_DRAG * v ** 2 - 0.02 * 260 * g,
+                         0.01, 120)
         run = simulate_published(with_gravity(SETUP, g), 4, duration=5)
         assert run.top_speed == pytest.approx(top, rel=1e-10)
         assert run.rolling_resistance[0] == pytest.approx(0.02 * 260 * g)
