@@ -1,6 +1,4 @@
-"""The corrected launch model: clutch, traction and wheelie limits, rev limiter, shifts.
-
-docs/model/rectilinear.md 3.
+"""The corrected launch model: clutch, limits, rev limiter, shifts (docs/model/rectilinear.md 3).
 
 The thesis's machine with clutch slip at launch, traction and wheelie limits, rev limiter,
 automatic shifts with a shift time, driveline efficiency and loads consistent with the motion

@@ -129,9 +129,10 @@ def wheel_thrust(engine: Engine, speed, ratio, *, efficiency: float = 1.0, launc
         omega / V of the engaged gear (:func:`overall_ratios`), broadcast with speed. [rad/m]
     efficiency : float, default 1
         Driveline efficiency eta. [-]
-    launch_speed : float, optional
+    launch_speed : float or array_like, optional
         With a slipping clutch the engine is held at this speed while the wheel turns slower,
-        and the thrust is the engine torque through the gearing. None: no clutch slip. [rad/s]
+        and the thrust is the engine torque through the gearing; broadcast with speed, 0 or
+        None where the clutch is engaged. [rad/s]
 
     Returns
     -------
