@@ -29,9 +29,37 @@ KMH = 3.6
 DEG = 180.0 / math.pi
 #: Points per trace after decimation: two per bucket, about one bucket per 3 px of a panel.
 MAX_POINTS = 200
-COLOURS = {"A": "#1f77b4", "B": "#d62728"}
+#: Setup A blue, setup B magenta: neither is a limit's colour (wheelie red, shifting grey, ...), and B's
+#: lines are dashed as well, so the pair reads without colour.
+COLOURS = {"A": "#1f77b4", "B": "#e7298a"}
 LIMIT_COLOURS = {"power": "#2ca02c", "clutch": "#9467bd", "traction": "#ff7f0e", "wheelie": "#d62728",
                  "rev_limiter": "#8c564b", "shifting": "#7f7f7f", "drag_equilibrium": "#17becf"}
+#: One colour per gear, first gear first (ColorBrewer Dark2 and D3 hues, without A's blue, B's magenta,
+#: the wheelie red, the traction orange, the shifting grey and the resistance black).
+GEAR_COLOURS = ["#1b9e77", "#6a3d9a", "#e6ab02", "#66a61e", "#a6761d", "#17becf", "#bcbd22", "#8c564b"]
+
+
+def gear_colour(gear: int) -> str:
+    """The colour of gear ``gear`` (1-based) on every chart."""
+    return GEAR_COLOURS[(int(gear) - 1) % len(GEAR_COLOURS)]
+#: Below this chart width [px] a figure with subplots stacks them (see :func:`_stacked`, motodyn_ui.plot).
+NARROW = 600
+#: Every setup slider's range in display units, one per setup field, on every page that shows it
+#: (min, max, step). Inside the setup's own validated range: a slider never offers what it rejects.
+RANGES = {"transmission.front_sprocket": (12, 18, 1), "transmission.rear_sprocket": (34, 52, 1),
+          "transmission.primary_ratio": (1.5, 2.2, 0.01), "vehicle.drag_area": (0.15, 0.8, 0.01),
+          "published.mass": (150.0, 400.0, 1.0), "published.cg_height": (0.3, 0.9, 0.005),
+          "published.cg_from_rear": (0.3, 1.0, 0.005), "chassis.rear_mass": (150.0, 400.0, 1.0),
+          "chassis.rear_cg_height": (0.3, 0.9, 0.005), "chassis.rear_cg_from_rear": (0.3, 1.0, 0.005),
+          "chassis.caster": (18.0, 35.0, 0.5), "chassis.trail": (0.05, 0.15, 0.001)}
+
+
+def slider_range(path: str) -> dict:
+    """``min_value``, ``max_value`` and ``step`` of the slider for setup field ``path`` (see :data:`RANGES`)."""
+    lo, hi, step = RANGES[path]
+    return dict(min_value=lo, max_value=hi, step=step)
+
+
 _BASE = dict(margin=dict(l=50, r=20, t=60, b=100),
              legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"), hovermode="x unified")
 #: For figures with a trace per gear: a column of legend entries beside the plot, not under it.
@@ -89,10 +117,33 @@ def _grid_layout(rows: int, cols: int, titles: tuple, hspace: float, vspace: flo
                          vertical_spacing=vspace).layout.to_plotly_json()
 
 
+@functools.lru_cache(maxsize=None)
+def _regrid(titles: tuple, cols: int, below: int) -> dict:
+    """A layout patch that redraws a grid's panels ``cols`` wide, for charts narrower than ``below`` px.
+
+    Plotly lays subplots out in fractions of the chart, so six panels side by side in a narrow
+    column are too small to read and their titles overlap; the browser applies the patch that
+    fits the chart's width (motodyn_ui.plot). Panels keep their axis numbers (row-major in both).
+    """
+    n = len(titles)
+    rows = -(-n // cols)
+    panel, gap, top, bottom = 230, 90, 60, 190
+    plot_h = rows * panel + (rows - 1) * gap
+    g = _grid_layout(rows, cols, titles, 0.12 if cols > 1 else 0.0, gap / plot_h if rows > 1 else 0.0)
+    patch = {key: {"domain": val["domain"], **({"showticklabels": True} if key.startswith("xaxis") else {})}
+             for key, val in g.items() if key.startswith(("xaxis", "yaxis")) and int(key[5:] or 1) <= n}
+    patch["annotations"] = [dict(a, font=dict(size=12)) for a in g["annotations"]]
+    patch.update(height=plot_h + top + bottom, margin=dict(l=50, r=20, t=top, b=bottom))
+    return {"below": below, "layout": patch}
+
+
 def _layout(title: str, height: int, grid: tuple | None = None, **extra) -> dict:
     lay = copy.deepcopy(_grid_layout(*grid)) if grid else {}
     lay.update(copy.deepcopy(_BASE))
     lay.update(title=dict(text=title), height=height)
+    if grid and grid[1] > 1:
+        variants = [_regrid(grid[2], 1, NARROW)] + ([_regrid(grid[2], 2, 900)] if grid[1] > 2 else [])
+        lay["meta"] = {"narrow": copy.deepcopy(variants)}
     lay.update(extra)
     # The margins leave room for every tick label; Plotly's default check of each label against
     # the div's edges measured every label on every redraw (a sixth of Figure 20's drawing).
@@ -151,12 +202,14 @@ def tyre_section_figure(tyre: TyreSize, code: str) -> dict:
 # ---------------------------------------------------------------- acceleration
 
 #: Attribute, title, scale and axes of each panel of graphic.m (Figure 19).
-PANELS = [("speed", "speed (Km/h)", KMH, (0, 300)),
-          ("acceleration", "acceleration (m/s2)", 1.0, (0, 15)),
-          ("drag", "aerodynamic (N)", 1.0, (0, 1000)),
+PANELS = [("speed", "speed (km/h)", KMH, (0, 300)),
+          ("acceleration", "acceleration (m/s²)", 1.0, (0, 15)),
+          ("drag", "aerodynamic drag (N)", 1.0, (0, 1000)),
           ("engine_force", "engine force (N)", 1.0, (0, 3000)),
-          ("front_load", "Dynamic load on the front wheel (N)", 1.0, (-300, 700)),
-          ("rear_load", "Dynamic load on the rear wheel (N)", 1.0, (1000, 3000))]
+          ("front_load", "front wheel load (N)", 1.0, (-300, 700)),
+          ("rear_load", "rear wheel load (N)", 1.0, (1000, 3000))]
+#: The published model's first instants (F = P/V at V -> 0) are left out of its axis ranges [s].
+PUBLISHED_START = 0.5
 
 
 def _intervals(t, mask):
@@ -169,7 +222,13 @@ def _intervals(t, mask):
     return [(t[a], t[b]) for a, b in zip(starts, ends)]
 
 
-def _limit_traces(run: AccelerationRun, label: str, axis: int) -> list:
+def run_name(label: str, run: AccelerationRun) -> str:
+    """Legend name of a run: its setup and which model ran it."""
+    model = "as published" if run.variant == "published" else "corrected model"
+    return f"{label}: {run.setup_name}, {model}"
+
+
+def _limit_traces(run: AccelerationRun, label: str, axis: int, dash=None) -> list:
     """The acceleration as one trace per governing limit, joined to its neighbours, gaps elsewhere."""
     idx = decimate_index(run.acceleration, 2 * MAX_POINTS)
     t, y, lim = run.time[idx], run.acceleration[idx], run.limit[idx]
@@ -181,25 +240,39 @@ def _limit_traces(run: AccelerationRun, label: str, axis: int) -> list:
         show = sel | np.r_[sel[1:], False] | np.r_[False, sel[:-1]]
         keep = show | np.r_[show[1:], False]      # one NaN before each segment is enough for a gap
         ys = np.where(show, y, np.nan)[keep]
-        out.append(_line(t[keep], ys, f"{label}: {name.replace('_', ' ')}", colour, group=f"limit-{name}",
+        out.append(_line(t[keep], ys, f"{label}: {name.replace('_', ' ')}", colour, dash=dash,
+                         group=f"limit-{name}" if dash is None else f"{label}-limit-{name}",
                          width=2.5, axis=axis, decim=False))
     return out
+
+
+def axis_range(values: list, default: tuple) -> list:
+    """A y range holding every value (5 % headroom) and at least ``default``."""
+    v = np.concatenate([np.ravel(x) for x in values])
+    v = v[np.isfinite(v)]
+    if not v.size:
+        return list(default)
+    lo, hi = float(v.min()), float(v.max())
+    pad = 0.05 * max(hi - lo, 1e-9)
+    return [min(default[0], lo - pad), max(default[1], hi + pad)]
 
 
 def acceleration_figure(runs: dict[str, AccelerationRun]) -> dict:
     """Figure 20: the six outputs of rectilinear_motion.mdl, A solid and B dashed.
 
-    The acceleration of the first run is coloured by what limits it, and the
-    intervals with its front wheel up (front load <= 0) are shaded on the load panels.
+    Each run's acceleration is coloured by what limits it (B's dashed), and the intervals
+    with the first run's front wheel up (front load <= 0) are shaded on the load panels. The
+    axes hold every value of the corrected runs (shift spikes included); the published model's
+    singular first instants (before :data:`PUBLISHED_START`) are left out of its ranges.
     """
     data, shapes = [], []
     for k, (label, run) in enumerate(runs.items()):
         colour, dash = COLOURS.get(label, "#444"), None if k == 0 else "dash"
         for i, (name, _, scale, _) in enumerate(PANELS, 1):
-            if name == "acceleration" and k == 0:
-                data.extend(_limit_traces(run, label, i))
+            if name == "acceleration":
+                data.extend(_limit_traces(run, label, i, dash))
                 continue
-            data.append(_line(run.time, getattr(run, name) * scale, f"{label}: {run.setup_name} ({run.variant})",
+            data.append(_line(run.time, getattr(run, name) * scale, run_name(label, run),
                               colour, dash=dash, group=label, show=(i == 1), axis=i))
         if k == 0:
             for t0, t1 in _intervals(run.time, run.front_load <= 1e-6):
@@ -210,14 +283,12 @@ def acceleration_figure(runs: dict[str, AccelerationRun]) -> dict:
     lay = _layout("Outputs of the rectilinear motion model (Figure 20)", 620,
                   (2, 3, tuple(p[1] for p in PANELS), 0.07, 0.14), shapes=shapes)
     for title in lay["annotations"]:
-        title["font"] = dict(size=12)      # the thesis's load titles are wider than a panel at 14 px
+        title["font"] = dict(size=12)
     t_end = float(max(run.time[-1] for run in runs.values()))
-    for i, (name, _, scale, (lo, hi)) in enumerate(PANELS, 1):
-        late = np.concatenate([getattr(r, name)[r.time >= 0.5] * scale for r in runs.values()])
-        top = max(hi, float(np.nanmax(late)) * 1.05)
-        low = float(np.nanmin(late))
-        bottom = min(lo, low * (1.05 if low < 0 else 0.95))
-        lay[f"yaxis{_axis(i)}"]["range"] = [bottom, top]
+    for i, (name, _, scale, default) in enumerate(PANELS, 1):
+        shown = [getattr(r, name)[(r.time >= PUBLISHED_START) | (r.variant != "published")] * scale
+                 for r in runs.values()]
+        lay[f"yaxis{_axis(i)}"]["range"] = axis_range(shown, default)
         lay[f"xaxis{_axis(i)}"]["range"] = [0, t_end]
         if i > 3:
             lay[f"xaxis{_axis(i)}"]["title"] = dict(text="time (s)")
@@ -228,21 +299,67 @@ def acceleration_figure(runs: dict[str, AccelerationRun]) -> dict:
     return _figure(data, lay)
 
 
+def published_flags(run: AccelerationRun, setup) -> list[str]:
+    """Where an as-published run breaks a limit the setup states (thesis errata, Thesis errata page)."""
+    if run.variant != "published":
+        return []
+    out = []
+    top, limit = float(np.max(run.engine_speed)) * 60 / (2 * math.pi), setup.engine.rev_limit * 60 / (2 * math.pi)
+    if top > limit + 0.5:
+        out.append(f"the engine reaches {top:,.0f} rpm, above the {limit:,.0f} rpm rev limit. The thesis's model "
+                   f"has no rev limiter and continues the power curve's last piece above it (Thesis errata); "
+                   f"the corrected model holds the limit.")
+    return out
+
+
+def _time_at(run: AccelerationRun, what: str, grid: np.ndarray) -> np.ndarray:
+    """Time [s] at which the run first reaches each value of ``grid`` in distance [m] or speed [m/s]."""
+    if what == "distance":
+        x = np.r_[0.0, np.cumsum(np.diff(run.time) * 0.5 * (run.speed[1:] + run.speed[:-1]))]
+    else:
+        x = np.maximum.accumulate(run.speed)      # a shift's dip in speed does not count as reaching it twice
+    first = np.r_[True, np.diff(x) > 0]
+    return np.interp(grid, x[first], run.time[first], right=np.nan)
+
+
+def difference_figure(runs: dict[str, AccelerationRun]) -> dict:
+    """B - A: time difference [s] against distance [m] (left) and against speed [km/h] (right).
+
+    Positive where B is behind. Each curve covers what both runs reach.
+    """
+    a, b = runs["A"], runs["B"]
+    d_end = min(float(np.trapezoid(r.speed, r.time)) for r in (a, b))
+    v_end = min(float(r.speed.max()) for r in (a, b))
+    d = np.linspace(0.0, d_end, MAX_POINTS)
+    v = np.linspace(0.0, v_end, MAX_POINTS)[1:]
+    dt_d = _time_at(b, "distance", d) - _time_at(a, "distance", d)
+    dt_v = _time_at(b, "speed", v) - _time_at(a, "speed", v)
+    name = f"B - A: {b.setup_name} against {a.setup_name}"
+    data = [_line(d, dt_d, name, COLOURS["B"], group="diff", decim=False),
+            _line(v * KMH, dt_v, name, COLOURS["B"], group="diff", show=False, axis=2, decim=False)]
+    zero = [dict(type="line", xref=f"x{_axis(i)} domain", yref=f"y{_axis(i)}", x0=0, x1=1, y0=0, y1=0,
+                 line=dict(color="#444", width=1)) for i in (1, 2)]
+    lay = _layout("Time difference B - A (above zero: B is behind)", 400,
+                  (1, 2, ("against distance", "against speed"), 0.1, 0.1), shapes=zero)
+    lay["xaxis"]["title"] = dict(text="distance (m)")
+    lay["xaxis2"]["title"] = dict(text="speed (km/h)")
+    _set_axes(lay, 2, yaxis=dict(title=dict(text="time B - A (s)")))
+    return _figure(data, lay)
+
+
 def two_gears_figure(runs: dict[str, AccelerationRun]) -> dict:
     """Figure 21: speed and acceleration of the same machine in two gears.
 
     Labels are ``"gear N"`` (colour per gear) or ``"B: gear N"``, drawn dashed for setup B.
     """
-    palette = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"]
-    gears = list(dict.fromkeys(label.split(": ")[-1] for label in runs))
     data = []
     for label, run in runs.items():
-        col = palette[gears.index(label.split(": ")[-1]) % len(palette)]
+        col = gear_colour(int(label.split()[-1]))
         dash = "dash" if label.startswith("B: ") else None
         data.append(_line(run.time, run.speed * KMH, label, col, dash=dash, axis=1))
         data.append(_line(run.time, run.acceleration, label, col, dash=dash, show=False, axis=2))
     lay = _layout("Acceleration in two gears (Figure 21)", 380,
-                  (1, 2, ("speed (Km/h)", "acceleration (m/s2)"), 0.1, 0.1))
+                  (1, 2, ("speed (km/h)", "acceleration (m/s²)"), 0.1, 0.1))
     lay["yaxis"]["range"] = [0, 300]
     lay["yaxis2"]["range"] = [0, 15]
     _set_axes(lay, 2, xaxis=dict(title=dict(text="time (s)")))
@@ -254,33 +371,38 @@ def two_gears_figure(runs: dict[str, AccelerationRun]) -> dict:
 def gearing_figure(tables: dict, curves: dict, rev_limit_rpm: float) -> dict:
     """Road speed per gear against engine speed (left) and thrust per gear against speed (right).
 
-    One figure, so that the browser draws both panels in one pass. Speed is drawn up to the
-    rev limit; thrust comes with drag + rolling resistance, the wheelie and traction limits
-    and, dotted, the best shift points. Setup B is dashed; a setup's traces share one legend group.
+    One figure, so that the browser draws both panels in one pass. One colour per gear
+    (:func:`gear_colour`), setup B dashed; speed is drawn up to the rev limit; thrust comes with
+    drag + rolling resistance, the wheelie and traction limits and, dotted, the best shift points.
+    The legend lists each gear once per setup; a gear's two lines toggle together.
     """
     rpm = np.array([0.0, rev_limit_rpm])
     data, shapes = [], []
     for k, label in enumerate(tables):
-        colour, dash = COLOURS.get(label), None if k == 0 else "dash"
-        data += [_line(rpm, v10k * rpm / 10000 * KMH, f"{label} gear {g}", colour, dash=dash, group=label,
-                       show=False, decim=False)
+        dash = None if k == 0 else "dash"
+        data += [_line(rpm, v10k * rpm / 10000 * KMH, f"{label} gear {g}", gear_colour(g), dash=dash,
+                       group=f"{label} gear {g}", show=False, decim=False)
                  for g, v10k in zip(tables[label].gear, tables[label].speed_at_10000_rpm)]
         c = curves[label]
         v = c.speed * KMH
         for g in range(c.thrust.shape[0]):
-            data.append(_line(v, np.where(c.in_range[g], c.thrust[g], np.nan), f"{label} gear {g + 1}", colour,
-                              dash=dash, group=label, width=1.8, axis=2, decim=False))
+            data.append(_line(v, np.where(c.in_range[g], c.thrust[g], np.nan), f"{label} gear {g + 1}",
+                              gear_colour(g + 1), dash=dash, group=f"{label} gear {g + 1}", width=1.8, axis=2,
+                              decim=False))
         data.append(_line(v, c.resistance, f"{label} drag + rolling", "black", dash=dash, axis=2, decim=False))
-        data.append(_line(v[[0, -1]], [c.wheelie_limit] * 2, f"{label} wheelie limit", "#d62728", dash="dot",
-                          axis=2, decim=False))
+        data.append(_line(v[[0, -1]], [c.wheelie_limit] * 2, f"{label} wheelie limit", LIMIT_COLOURS["wheelie"],
+                          dash="dot", axis=2, decim=False))
         if math.isfinite(c.traction_limit):
-            data.append(_line(v[[0, -1]], [c.traction_limit] * 2, f"{label} traction limit", "#ff7f0e",
-                              dash="dot", axis=2, decim=False))
+            data.append(_line(v[[0, -1]], [c.traction_limit] * 2, f"{label} traction limit",
+                              LIMIT_COLOURS["traction"], dash="dot", axis=2, decim=False))
         shapes += [dict(type="line", xref="x2", yref="y2 domain", x0=vs * KMH, x1=vs * KMH, y0=0, y1=1,
                         line=dict(color="#999", width=1, dash="dot")) for vs in c.shift_speed]
     lay = _layout("Speed and thrust per gear (dotted verticals: best shift points)", 460,
                   (1, 2, ("road speed per gear", "thrust at the rear wheel"), 0.08, 0.1), hovermode="closest",
                   legend=_SIDE_LEGEND, margin=dict(l=50, r=20, t=80, b=50), shapes=shapes)
+    # Narrow: the legend goes under the stacked panels (beside them it would take half the width).
+    lay["meta"]["narrow"][0]["layout"]["legend"] = dict(orientation="h", x=0, y=0, yref="container",
+                                                        yanchor="bottom")
     lay["xaxis"]["title"] = dict(text="engine speed (rpm)")
     lay["yaxis"]["title"] = dict(text="speed (km/h)")
     lay["xaxis2"]["title"] = dict(text="speed (km/h)")
@@ -288,19 +410,55 @@ def gearing_figure(tables: dict, curves: dict, rev_limit_rpm: float) -> dict:
     return _figure(data, lay)
 
 
+#: What the sprocket grid can score: label, unit, display scale, printf format, whether lower is better.
+GRID_METRICS = {"time_0_100": ("0-100 km/h time", "s", 1.0, "%.2f", True),
+                "time_0_200": ("0-200 km/h time", "s", 1.0, "%.2f", True),
+                "time_quarter_mile": ("1/4 mile time", "s", 1.0, "%.2f", True),
+                "top_speed": ("top speed", "km/h", KMH, "%.1f", False)}
+
+
+def best_cells(grid: dict, metric: str) -> list[tuple[int, int]]:
+    """(front, rear) teeth of the best cells, compared at the precision the heatmap shows; all ties."""
+    _, _, scale, fmt, lower = GRID_METRICS[metric]
+    z = np.asarray(grid[metric], dtype=float) * scale
+    if not np.isfinite(z).any():
+        return []
+    shown = np.round(z, int(fmt[2]))
+    best = np.nanmin(shown) if lower else np.nanmax(shown)
+    i, j = np.nonzero(shown == best)
+    return [(int(grid["front"][a, b]), int(grid["rear"][a, b])) for a, b in zip(i, j)]
+
+
 def heatmap_figure(grid: dict, metric: str) -> dict:
-    """Front x rear sprocket heatmap of ``"time_0_200"`` [s] or ``"top_speed"`` [km/h]."""
-    z = grid[metric] * (KMH if metric == "top_speed" else 1.0)
-    fmt = "%.1f" if metric == "top_speed" else "%.2f"
+    """Front x rear sprocket heatmap of one of :data:`GRID_METRICS`; the best cells ringed and named."""
+    label, unit, scale, fmt, lower = GRID_METRICS[metric]
+    z = np.asarray(grid[metric], dtype=float) * scale
     text = np.where(np.isfinite(z), np.char.mod(fmt, np.nan_to_num(z)), "not reached")
-    title = "0-200 km/h time (s)" if metric == "time_0_200" else "top speed (km/h)"
-    data = [dict(type="heatmap", z=z, x=grid["rear"][0], y=grid["front"][:, 0], text=text,
-                 texttemplate="%{text}", colorscale="Viridis", reversescale=metric == "time_0_200",
-                 colorbar=dict(title=dict(text=title)),
+    fronts, rears = grid["front"][:, 0], grid["rear"][0]
+    best = best_cells(grid, metric)
+    better = "lower is better" if lower else "higher is better"
+    if best:
+        value = fmt % (np.nanmin(z) if lower else np.nanmax(z))
+        pairs = ", ".join(f"{f}/{r}" for f, r in best[:4]) + (f" and {len(best) - 4} more" if len(best) > 4 else "")
+        title = f"Sprocket grid: {label} ({unit}), {better}<br>Best: {pairs} (front/rear), {value} {unit}"
+    else:
+        title = f"Sprocket grid: {label} ({unit}), {better}<br>No pair reaches it"
+    # Readable at the sliders' full range (7 x 19 cells): the cell text shrinks with the number of columns.
+    size = 11 if len(rears) <= 10 else 9
+    data = [dict(type="heatmap", z=z, x=rears, y=fronts, text=text, texttemplate="%{text}",
+                 textfont=dict(size=size), colorscale="Viridis", reversescale=lower,
+                 colorbar=dict(title=dict(text=f"{unit}, {better}", side="right")),
                  hovertemplate="front %{y} / rear %{x}: %{text}<extra></extra>")]
-    lay = _layout(f"Sprocket grid: {title}", 420, hovermode="closest",
-                  xaxis=dict(title=dict(text="rear sprocket (teeth)")),
-                  yaxis=dict(title=dict(text="front sprocket (teeth)")))
+    data.append(dict(type="scatter", x=[r for _, r in best], y=[f for f, _ in best], mode="markers",
+                     name="best", showlegend=False, hoverinfo="skip",
+                     marker=dict(symbol="square-open", size=26 if size == 11 else 20, color="#ff1493",
+                                 line=dict(width=3, color="#ff1493"))))
+    lay = _layout(title, 480, hovermode="closest", margin=dict(l=60, r=20, t=90, b=60),
+                  xaxis=dict(title=dict(text="rear sprocket (teeth)"), tickmode="linear", dtick=1,
+                             tick0=int(rears[0])),
+                  yaxis=dict(title=dict(text="front sprocket (teeth)"), tickmode="linear", dtick=1,
+                             tick0=int(fronts[0])))
+    lay["title"]["font"] = dict(size=14)
     return _figure(data, lay)
 
 
@@ -353,13 +511,22 @@ def thrust_steer_figure(results: dict) -> dict:
     return _figure(_steer_traces(results, "thrust", 1.0), lay)
 
 
-def roll_family_figure(result, attr: str = "torque", label: str = "torque (N m)") -> dict:
-    """A family of curves against steer, one per roll angle (rows of a grid result)."""
+#: What the roll sweep can draw: result attribute -> (name on screen, unit, scale from SI).
+ROLL_QUANTITIES = {"torque": ("handlebar torque", "N m", 1.0), "speed": ("speed", "km/h", KMH),
+                   "radius": ("turn radius R_cr", "m", 1.0), "front_load": ("front load N_f", "N", 1.0),
+                   "rear_load": ("rear load N_r", "N", 1.0), "front_lateral": ("front lateral force F_sf", "N", 1.0),
+                   "rear_lateral": ("rear lateral force F_sr", "N", 1.0), "thrust": ("thrust S", "N", 1.0)}
+
+
+def roll_family_figure(result, attr: str = "torque") -> dict:
+    """A family of curves against steer, one per roll angle (rows of a grid result), in display units."""
+    name, unit, scale = ROLL_QUANTITIES[attr]
     rolls = np.asarray(result.roll)[:, 0] * DEG
     steer = np.asarray(result.steer)[0] * DEG
-    values = np.asarray(getattr(result, attr))
+    values = np.asarray(getattr(result, attr)) * scale
     data = [dict(type="scatter", x=steer, y=values[i], mode="lines", name=f"roll {r:.0f} deg")
             for i, r in enumerate(rolls)]
+    label = f"{name} ({unit})"
     lay = _layout(f"Roll sweep: {label}", 400, hovermode="closest",
                   xaxis=dict(title=dict(text="steering angle (deg)")), yaxis=dict(title=dict(text=label)))
     return _figure(data, lay)

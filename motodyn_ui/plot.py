@@ -8,9 +8,23 @@ the same div, which updates the chart's existing DOM instead of rebuilding it;
 an unchanged figure is not redrawn at all. It lives in the page's own DOM (no
 iframe), so the chart is the same ``.js-plotly-plot`` div as before.
 
-The Plotly bundle is the one the ``plotly`` package ships; Streamlit serves it
-through a components.v1 declaration of that package folder. The page loads it
-once, on the first chart.
+The Plotly bundle is the one the ``plotly`` package ships (``package_data/plotly.min.js``), so the
+browser draws with the same Plotly.js the figures were validated against, offline. Streamlit has no
+public way to serve a Python package's file to a v2 component (v2 serves only the assets of an
+installed component package); its public components.v1 ``declare_component(path=...)`` registers
+a folder with the component file server, and that server answers ``component/<name>/<file>``.
+That URL shape is Streamlit's, not a documented API: it is built here only (:data:`BUNDLE_URL`),
+and tests/test_browser.py fetches it from a live server and checks the Plotly.js version, so a
+Streamlit or Plotly upgrade that moves it fails that test by name instead of leaving blank charts.
+
+A figure may carry layout variants for narrow charts in ``layout.meta.narrow`` (a list of
+``{"below": px, "layout": patch}``, see :mod:`motodyn_ui.figures`): the browser draws with the
+patch of the smallest ``below`` that the chart's width is under, and redraws when a resize
+crosses one. Subplots are laid out in fractions of the chart, so this is the only way six panels
+stay readable on a phone.
+
+The modebar has no "Share chart" (it uploads the figure to Plotly's cloud), and its PNG export
+is named after the page, setup and model (:func:`named`).
 
 Each redraw stamps its chart div with ``data-renders`` (a counter) and
 ``data-rendered-at`` (``performance.now()``): tests and the latency benchmark
@@ -27,8 +41,9 @@ import streamlit.components.v1 as components_v1
 
 _BUNDLE_DIR = os.path.join(os.path.dirname(plotly.__file__), "package_data")
 # Registers the folder with Streamlit's component file server; never mounted as a component.
-components_v1.declare_component("plotly_bundle", path=_BUNDLE_DIR)
-BUNDLE_URL = f"component/{__name__}.plotly_bundle/plotly.min.js"
+_BUNDLE = components_v1.declare_component("plotly_bundle", path=_BUNDLE_DIR)
+#: Where the browser fetches Plotly.js: the only place that knows Streamlit's URL for it (see above).
+BUNDLE_URL = f"component/{_BUNDLE.name}/plotly.min.js"
 
 _JS = """
 const BUNDLE = %r;
@@ -47,6 +62,31 @@ function loadPlotly() {
   return window.__motodynPlotly;
 }
 
+// The layout for the chart's width: the base, patched by the narrowest variant it fits under.
+function layoutFor(layout, width) {
+  const variants = ((layout.meta || {}).narrow || []).filter((v) => width < v.below)
+    .sort((a, b) => a.below - b.below);
+  if (!variants.length) return [layout, 0];
+  const patch = variants[0].layout, out = Object.assign({}, layout);
+  for (const k of Object.keys(patch)) {
+    const base = layout[k], p = patch[k];
+    out[k] = base && p && typeof base === "object" && typeof p === "object" && !Array.isArray(p)
+      ? Object.assign({}, base, p) : p;
+  }
+  return [out, variants[0].below];
+}
+
+function draw(div, Plotly) {
+  const fig = div.__motodynFig;
+  const [layout, variant] = layoutFor(fig.layout, div.parentElement.clientWidth || window.innerWidth);
+  div.__motodynVariant = variant;
+  div.style.minHeight = (layout.height || 450) + "px";
+  return Plotly.react(div, fig.data, layout, fig.config).then(() => {
+    div.dataset.renders = String(Number(div.dataset.renders) + 1);
+    div.dataset.renderedAt = String(performance.now());
+  });
+}
+
 export default function ({ data, parentElement }) {
   let div = parentElement.querySelector(":scope > .motodyn-chart");
   if (!div) {
@@ -54,17 +94,18 @@ export default function ({ data, parentElement }) {
     div.className = "motodyn-chart";
     div.dataset.renders = "0";
     parentElement.appendChild(div);
+    // A resize that crosses a variant's width redraws with that variant; others only resize.
+    new ResizeObserver(() => {
+      if (!div.__motodynFig || !window.Plotly || !div.isConnected) return;
+      const [, variant] = layoutFor(div.__motodynFig.layout, parentElement.clientWidth);
+      if (variant !== div.__motodynVariant) draw(div, window.Plotly);
+    }).observe(parentElement);
   }
-  const fig = typeof data === "string" ? JSON.parse(data) : data;
-  div.style.minHeight = (fig.layout.height || 450) + "px";
+  div.__motodynFig = typeof data === "string" ? JSON.parse(data) : data;
   // A newer figure may arrive while this one waits for the bundle: draw only the newest.
   const seq = (div.__motodynSeq = (div.__motodynSeq || 0) + 1);
   loadPlotly()
-    .then((Plotly) => seq === div.__motodynSeq && Plotly.react(div, fig.data, fig.layout, fig.config)
-      .then(() => {
-        div.dataset.renders = String(Number(div.dataset.renders) + 1);
-        div.dataset.renderedAt = String(performance.now());
-      }))
+    .then((Plotly) => seq === div.__motodynSeq && draw(div, Plotly))
     .catch((err) => { div.textContent = "The chart could not be drawn: " + err.message; });
   // Streamlit calls this before every new figure as well as on unmount: free the chart
   // (its resize listener holds the div) only once the div has left the page.
@@ -74,12 +115,40 @@ export default function ({ data, parentElement }) {
 
 _component = st.components.v2.component("motodyn.plotly", js=_JS, isolate_styles=False)
 
-_CONFIG = {"responsive": True, "displaylogo": False}
+# "Share chart" (sendChartToCloud) would upload the figure to plotly.com: removed, and no server to send to.
+_CONFIG = {"responsive": True, "displaylogo": False, "showSendToCloud": False, "plotlyServerURL": "",
+           "modeBarButtonsToRemove": ["sendChartToCloud"]}
+
+
+def edit_b_note(which: str) -> None:
+    """At a page's controls: say so when they edit setup B but the charts show A alone.
+
+    The overlay switch lives in the sidebar, far from these sliders; without the note a moved
+    slider changes nothing on screen.
+    """
+    if which == "B" and not st.session_state.get("compare", False):
+        st.warning("These sliders edit setup B, but the charts show setup A only: turn on **Overlay setup B "
+                   "on A** in the sidebar to see B.", icon=":material/visibility_off:")
+
+
+def named(fig: dict, what: str, setups: list[str], variant: str) -> dict:
+    """``fig`` with its PNG export named ``motodyn_<what>_<variant>_<setup>[_vs_<setup B>]``."""
+    from .page import slug
+
+    name = "_vs_".join(slug(s) for s in setups)
+    fig["layout"].setdefault("meta", {})["filename"] = f"motodyn_{what}_{variant}_{name}"
+    return fig
+
+
+def config(fig: dict) -> dict:
+    """The Plotly config a figure is drawn with: the modebar without sharing, its PNG named (:func:`named`)."""
+    filename = fig["layout"].get("meta", {}).get("filename", "motodyn_chart")
+    return {**_CONFIG, "toImageButtonOptions": {"format": "png", "filename": filename}}
 
 
 def spec(fig: dict) -> str:
     """The JSON the browser receives for a figure dict (see :mod:`motodyn_ui.figures`): data, layout, config."""
-    return plotly.io.json.to_json_plotly({"data": fig["data"], "layout": fig["layout"], "config": _CONFIG})
+    return plotly.io.json.to_json_plotly({"data": fig["data"], "layout": fig["layout"], "config": config(fig)})
 
 
 def chart(fig: dict, *, key: str) -> None:

@@ -8,7 +8,7 @@ from motodyn_core.machine import rectilinear_body
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import acceleration_columns, metrics_record
-from motodyn_ui import cached, figures, page, state
+from motodyn_ui import cached, figures, page, plot, state
 
 page.header("Acceleration", "Full throttle from rest on a flat road. *Corrected* adds clutch launch, traction "
                             "and wheelie limits, rev limiter, shifts and driveline losses; *as published* is the "
@@ -20,7 +20,8 @@ v = state.value
 # the charts, into the container above them.
 # Each control below takes the key whose value (and default) was read, and kept, above.
 controls = st.container()
-left, right = st.columns([2, 5])
+# The chart takes the page's width (beside the metrics it had 326 px at 800 px); the metrics follow it.
+right, left = st.container(), st.container()
 variant = v("acc_variant", "corrected")
 gear = v("acc_gear", 1 if variant == "corrected" else 4)
 shown = v("acc_options", False)
@@ -50,17 +51,24 @@ def run_all():
 
 
 computed = page.compute_or_last("acceleration", run_all, "Cannot run this setup")
-VIEWS = ["Figure 20: the six outputs", "Figure 21: the same run in two gears"]
+VIEWS = ["Figure 20: the six outputs", "Figure 21: the same run in two gears", "B - A: time difference"]
+
+
+def names(runs: dict) -> list:
+    return [r.setup_name for r in runs.values()]
+
+
 if computed:
     options, setups, results = computed
     runs = {lab: r for lab, (r, _) in results.items()}
     with right:
         # One chart at a time: the browser's drawing of each chart, not the physics, sets the latency.
-        above = st.container()
+        above, flags = st.container(), st.container()
         view = v("acc_view", VIEWS[0])
         if view == VIEWS[0]:
-            page.chart(figures.acceleration_figure(runs), key="acc_fig20")
-        else:
+            page.chart(plot.named(figures.acceleration_figure(runs), "acceleration-figure-20", names(runs), variant),
+                       key="acc_fig20")
+        elif view == VIEWS[1]:
             gear2 = v("acc_gear2", 2)
             single = dataclasses.replace(options, shifting=False)
             pair = page.compute_or_last("two_gears", lambda: {
@@ -68,40 +76,52 @@ if computed:
                     cached.acceleration(s, variant, g, dataclasses.replace(single, start_gear=g))[0]
                 for lab, s in setups.items() for g in dict.fromkeys([gear, gear2])}, "Cannot run the two gears")
             if pair:
-                page.chart(figures.two_gears_figure(pair), key="acc_fig21")
-            st.caption("Figure 21 runs each setup in each gear without shifting; setup B is dashed.")
+                page.chart(plot.named(figures.two_gears_figure(pair), "acceleration-figure-21", names(runs),
+                                      variant), key="acc_fig21")
+            st.caption("Figure 21 runs each setup in each gear without shifting; one colour per gear, setup B "
+                       "dashed.")
+        elif "B" in runs:
+            page.chart(plot.named(figures.difference_figure(runs), "acceleration-b-minus-a", names(runs), variant),
+                       key="acc_diff")
+            st.caption("Time B needs to cover each distance, and to reach each speed, minus the time A needs: "
+                       "above zero B is behind.")
+        else:
+            st.info("B - A needs setup B on the charts: turn on **Overlay setup B on A** in the sidebar.")
         above.radio("Chart", VIEWS, horizontal=True, key="acc_view", label_visibility="collapsed")
-        if view != VIEWS[0]:
+        if view == VIEWS[1]:
             above.slider("Compare with gear", 1, len(setups["A"].transmission.gears), key="acc_gear2")
+        for lab, run in runs.items():
+            for note in figures.published_flags(run, setups[lab]):
+                flags.warning(f"Setup {lab}, as published: {note}", icon=":material/warning:")
 
 with controls:
+    plot.edit_b_note(which)
     c1, c2, c3, c4 = st.columns(4)
     c1.radio("Model", ["corrected", "published"], key="acc_variant",
              format_func={"corrected": "corrected", "published": "as published"}.get)
     c1.slider("Gear (start gear when shifting)", 1, len(state.get(which).transmission.gears), key="acc_gear")
     with c2:
         state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="acc_front",
-                    to_ui=int, to_si=int, min_value=12, max_value=18)
+                    to_ui=int, to_si=int, **figures.slider_range("transmission.front_sprocket"))
         state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="acc_rear",
-                    to_ui=int, to_si=int, min_value=34, max_value=50)
+                    to_ui=int, to_si=int, **figures.slider_range("transmission.rear_sprocket"))
         state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="acc_primary",
-                    min_value=1.5, max_value=2.2, step=0.01)
+                    **figures.slider_range("transmission.primary_ratio"))
     # The corrected model's machine is the chassis's bodies; the published one keeps Table 5's point mass.
     pub = variant == "published"
     sec, sfx = ("published", "_pub") if pub else ("chassis", "")
+    mass, cgh, cgb = (f"{sec}.{f}" for f in (("mass", "cg_height", "cg_from_rear") if pub else
+                                             ("rear_mass", "rear_cg_height", "rear_cg_from_rear")))
     with c3:
         state.bound(st.slider, f"{'Mass with rider (Table 5)' if pub else 'Rear frame with rider'}, kg ({which})",
-                    f"{sec}.{'mass' if pub else 'rear_mass'}", key="acc_mass" + sfx,
-                    min_value=150.0, max_value=400.0, step=1.0)
-        state.bound(st.slider, f"Drag area C_D*A, m² ({which})", "vehicle.drag_area", key="acc_cda",
-                    min_value=0.15, max_value=0.8, step=0.01)
+                    mass, key="acc_mass" + sfx, **figures.slider_range(mass))
+        state.bound(st.slider, f"Drag area C_D·A, m² ({which})", "vehicle.drag_area", key="acc_cda",
+                    **figures.slider_range("vehicle.drag_area"))
     with c4:
         state.bound(st.slider, f"{'CG height (Table 5)' if pub else 'Rear frame CG height'}, m ({which})",
-                    f"{sec}.{'cg_height' if pub else 'rear_cg_height'}", key="acc_cgh" + sfx,
-                    min_value=0.3, max_value=0.8, step=0.005, format="%.3f")
+                    cgh, key="acc_cgh" + sfx, **figures.slider_range(cgh), format="%.3f")
         state.bound(st.slider, f"{'CG' if pub else 'Rear frame CG'} ahead of rear contact, m ({which})",
-                    f"{sec}.{'cg_from_rear' if pub else 'rear_cg_from_rear'}", key="acc_cgb" + sfx,
-                    min_value=0.4, max_value=1.0, step=0.005, format="%.3f")
+                    cgb, key="acc_cgb" + sfx, **figures.slider_range(cgb), format="%.3f")
     body = rectilinear_body(state.get(which), variant)
     st.caption(f"Setup {which} as the {'as-published' if pub else 'corrected'} model sees it ({body.source}): "
                f"{body.mass:.1f} kg, centre of gravity {body.cg_height:.3f} m high and {body.cg_from_rear:.3f} m "

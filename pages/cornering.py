@@ -8,13 +8,37 @@ import streamlit as st
 from motodyn_core.tables import turning_columns
 from motodyn_core import mass_properties
 from motodyn_core.turning import combined_cg_offset, roll_angle
-from motodyn_ui import cached, figures, page, state
+from motodyn_ui import cached, figures, page, plot, state
 
 page.header("Cornering", "Steady turn at a chosen roll and steering angle. *Corrected* fixes the errata of "
                          "steadyturning.m (see Thesis errata); *as published* reproduces the thesis's figures.")
 which = state.edit_target()
 k, v = state.kept, state.value
 deg = (lambda si: round(math.degrees(si), 2), math.radians)
+GLOSSARY = r"""
+| symbol | meaning | unit |
+|---|---|---|
+| φ (roll) | roll angle of the rear frame from upright | deg |
+| δ (steer) | steering angle of the handlebar about the steering axis | deg |
+| Δ | kinematic steering angle, on the road plane | deg |
+| λ_f, λ_r | front and rear tyre sideslip angles | deg |
+| ε | caster angle of the steering axis from vertical | deg |
+| a | trail: ground distance from the front contact to the steering axis | m |
+| h_r | height of the rear frame's centre of gravity (with rider) | m |
+| h | height of the whole machine's centre of gravity | m |
+| R_cr | turn radius of the rear contact point | m |
+| V | forward speed of the rear contact point | km/h |
+| N_f, N_r | vertical loads on the front and rear tyre | N |
+| F_sf, F_sr | lateral forces of the front and rear tyre, positive towards the turn centre | N |
+| S | thrust at the rear contact that holds the speed | N |
+| M | handlebar torque | N m |
+
+**Signs.** Roll and steer are positive towards the turn centre. The corrected model's handlebar
+torque M is the torque the rider applies about the steering axis: positive turns the handlebar
+further into the turn, negative turns it out of the turn (the rider holds the steer back). The
+as-published torque is steadyturning.m's M = -(F_sf cos β - N_f sin β) a_n,
+with its sign as printed.
+"""
 VIEWS = ["Figures 29 and 33: radius, speed and handlebar torque", "Figures 31 and 32: tyre forces and thrust"]
 
 # Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn above the charts.
@@ -23,15 +47,21 @@ controls, notes = st.container(), st.container()
 variant, roll, steer = v("turn_variant", "corrected"), v("turn_roll", 30.0), v("turn_steer", (1.3, 12.5))
 view = v("turn_view", VIEWS[0])
 steers = tuple(np.radians(np.linspace(steer[0], steer[1], 120)))
-results = {lab: cached.turning(s, variant, (math.radians(roll),), steers) for lab, s in page.setups_in_view().items()}
+setups = page.setups_in_view()
+results = {lab: cached.turning(s, variant, (math.radians(roll),), steers) for lab, s in setups.items()}
+names = [s.name for s in setups.values()]
 if view == VIEWS[0]:
-    page.chart(figures.turn_figure(results), key="turn_fig29_33")
+    page.chart(plot.named(figures.turn_figure(results), "cornering-figures-29-33", names, variant),
+               key="turn_fig29_33")
 else:
     a, b = st.columns(2)
-    page.chart(figures.tyre_forces_figure(results), key="turn_fig31", where=a)
-    page.chart(figures.thrust_steer_figure(results), key="turn_fig32", where=b)
+    page.chart(plot.named(figures.tyre_forces_figure(results), "cornering-figure-31", names, variant),
+               key="turn_fig31", where=a)
+    page.chart(plot.named(figures.thrust_steer_figure(results), "cornering-figure-32", names, variant),
+               key="turn_fig32", where=b)
 
 with controls:
+    plot.edit_b_note(which)
     c1, c2, c3 = st.columns(3)
     c1.radio("Model", ["corrected", "published"], key="turn_variant",
              format_func={"corrected": "corrected", "published": "as published"}.get)
@@ -39,13 +69,21 @@ with controls:
     c2.slider("Steering angle sweep (deg)", 0.5, 30.0, step=0.1, key="turn_steer")
     with c2:
         state.bound(st.slider, f"Caster angle, deg ({which})", "chassis.caster", key="turn_caster",
-                    to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5)
+                    to_ui=deg[0], to_si=deg[1], **figures.slider_range("chassis.caster"))
     with c3:
         state.bound(st.slider, f"Trail, m ({which})", "chassis.trail", key="turn_trail",
-                    min_value=0.05, max_value=0.15, step=0.001, format="%.3f")
+                    **figures.slider_range("chassis.trail"), format="%.3f")
         state.bound(st.slider, f"Rear frame CG height h_r, m ({which})", "chassis.rear_cg_height", key="turn_cgh",
-                    min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
+                    **figures.slider_range("chassis.rear_cg_height"), format="%.3f")
 with notes:
+    if variant == "published" and view == VIEWS[0]:
+        for lab, res in results.items():
+            m = np.asarray(res.torque, dtype=float)
+            if np.isfinite(m).any():
+                st.warning(f"Setup {lab}, as published: the handlebar torque reaches "
+                           f"{np.nanmax(np.abs(m)):.0f} N m here. It is steadyturning.m's M: the tyre forces' "
+                           "moment alone, with the front lateral force's sign reversed (errata 2 and 7 on the "
+                           "Thesis errata page, which sets it beside the corrected torque).", icon=":material/warning:")
     for lab, res in results.items():
         bad = ~np.asarray(res.valid)
         if bad.any():
@@ -61,12 +99,12 @@ st.subheader("Roll sweep")
 r1, r2 = st.columns([1, 3])
 rolls = r1.multiselect("Roll angles (deg)", [10, 15, 20, 25, 30, 35, 40, 45, 50, 55],
                        key=k("turn_family", [20, 30, 40, 50]))
-quantity = r1.selectbox("Quantity", ["torque", "speed", "radius", "front_load", "front_lateral", "thrust"],
-                        key=k("turn_family_q", "torque"))
+quantity = r1.selectbox("Quantity", list(figures.ROLL_QUANTITIES), key=k("turn_family_q", "torque"),
+                        format_func=lambda q: "{} ({})".format(*figures.ROLL_QUANTITIES[q][:2]))
 if rolls:
     fam = cached.turning(state.get("A"), variant, tuple(np.radians(sorted(rolls))), steers)
-    page.chart(figures.roll_family_figure(fam, quantity, quantity.replace("_", " ")), key="turn_family_fig",
-               where=r2)
+    page.chart(plot.named(figures.roll_family_figure(fam, quantity), f"cornering-roll-sweep-{quantity}",
+                          [state.get("A").name], variant), key="turn_family_fig", where=r2)
 
 st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
 s = state.get("A")
@@ -87,3 +125,6 @@ with q2:
                                     cg_offset=combined_cg_offset(mass_properties(s).mass, rider, y))
                    for name, y in styles.items()}
     page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
+
+with st.expander("Symbols and sign conventions"):
+    st.markdown(GLOSSARY)

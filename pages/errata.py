@@ -8,7 +8,7 @@ import streamlit as st
 
 from motodyn_core.rectilinear import wheelie_threshold
 from motodyn_core.tables import turning_columns
-from motodyn_ui import cached, figures, page, state
+from motodyn_ui import cached, figures, page, plot, state
 
 page.header("Thesis errata", "For the active setup A: what steadyturning.m and rectilinear_motion.mdl print, "
                              "what the consistent model gives, and why.")
@@ -48,7 +48,7 @@ rows = [
      "centrifugal force. Its unit is N m.", "handlebar torque (N m)", at(pub, "torque"), at(cor, "torque")),
 ]
 fig = figures.errata_torque_figure(np.degrees(steers), np.asarray(pub.torque)[0], np.asarray(cor.torque)[0], roll)
-page.chart(fig, key="err_fig")
+page.chart(plot.named(fig, "errata-handlebar-torque", [s.name], "published-and-corrected"), key="err_fig")
 control.slider("Roll angle (deg)", 10.0, 50.0, step=1.0, key="err_roll")
 table.table(pd.DataFrame(rows, columns=["erratum", "why", "at 5 deg of steer", "as published", "corrected"])
             .set_index("erratum"))

@@ -10,7 +10,7 @@ from motodyn_core.gearing import sprocket_change
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import gearing_columns
-from motodyn_ui import cached, figures, page, state
+from motodyn_ui import cached, figures, page, plot, state
 
 page.header("Gearing", "Speeds, top speed and rpm drop per gear; thrust per gear with resistance, traction and "
                        "wheelie limits (their crossings are the best shift points); what a sprocket change does.")
@@ -24,18 +24,21 @@ data = {lab: cached.gearing(s, options) for lab, s in setups.items()}
 tables = {lab: t for lab, (t, _) in data.items()}
 curves = {lab: c for lab, (_, c) in data.items()}
 
-page.chart(figures.gearing_figure(tables, curves, state.get("A").engine.rev_limit / RPM), key="gear_fig")
+page.chart(plot.named(figures.gearing_figure(tables, curves, state.get("A").engine.rev_limit / RPM), "gearing",
+                      [s.name for s in setups.values()], "corrected"), key="gear_fig")
 
+with controls:
+    plot.edit_b_note(which)
 c1, c2, c3 = controls.columns(3)
 with c1:
     state.bound(st.slider, f"Front sprocket ({which})", "transmission.front_sprocket", key="gear_front",
-                to_ui=int, to_si=int, min_value=12, max_value=18)
+                to_ui=int, to_si=int, **figures.slider_range("transmission.front_sprocket"))
 with c2:
     state.bound(st.slider, f"Rear sprocket ({which})", "transmission.rear_sprocket", key="gear_rear",
-                to_ui=int, to_si=int, min_value=34, max_value=50)
+                to_ui=int, to_si=int, **figures.slider_range("transmission.rear_sprocket"))
 with c3:
     state.bound(st.slider, f"Primary ratio ({which})", "transmission.primary_ratio", key="gear_primary",
-                min_value=1.5, max_value=2.2, step=0.01)
+                **figures.slider_range("transmission.primary_ratio"))
 
 GEAR_LABELS = {"gear_ratio": "gear ratio", "overall_ratio": "overall ratio",
                "speed_kmh_at_10000_rpm": "km/h at 10000 rpm", "speed_kmh_at_rev_limit": "km/h at rev limit",
@@ -61,10 +64,14 @@ st.caption("Change of the overall ratio; speed at a given rpm (and rev-limited t
 
 st.subheader("Sprocket grid")
 g1, g2, g3 = st.columns(3)
-fr = g1.slider("Front sprockets", 12, 18, key=state.kept("grid_front", (13, 17)))
-rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
-metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
-                  format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
+lo, hi, _ = figures.RANGES["transmission.front_sprocket"]
+fr = g1.slider("Front sprockets", lo, hi, key=state.kept("grid_front", (13, 17)))
+lo, hi, _ = figures.RANGES["transmission.rear_sprocket"]
+rr = g2.slider("Rear sprockets", lo, hi, key=state.kept("grid_rear", (36, 48)))
+metric = g3.selectbox("Score", list(figures.GRID_METRICS), key=state.kept("grid_metric", "time_0_200"),
+                      format_func=lambda m: "{} ({}, {} is better)".format(
+                          figures.GRID_METRICS[m][0], figures.GRID_METRICS[m][1],
+                          "lower" if figures.GRID_METRICS[m][4] else "higher"))
 # The grid replaces the sprockets, so setup A enters with the grid's first pair: moving a sprocket
 # slider then finds the grid already scored.
 base = state.get("A")
@@ -74,7 +81,10 @@ grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
     base, tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options), "Cannot score this grid")
 if grid is None:
     st.stop()
-page.chart(figures.heatmap_figure(grid, metric), key="gear_heatmap")
+page.chart(plot.named(figures.heatmap_figure(grid, metric), f"sprocket-grid-{metric}", [base.name], "corrected"),
+           key="gear_heatmap")
+st.caption("Ringed: the best pair at the precision shown (every pair that ties there). Each pair is scored by a "
+           "full corrected run of setup A from rest.")
 flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
         "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),
         "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() * 3.6,

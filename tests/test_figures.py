@@ -50,14 +50,24 @@ def test_acceleration_figure_layout_and_overlay():
     fig = as_figure(figures.acceleration_figure, runs)
     assert len(fig.layout.annotations) >= 6
     b = [tr for tr in fig.data if tr.legendgroup == "B"]
-    assert len(b) == 6 and all(tr.line.dash == "dash" for tr in b)
+    assert len(b) == 5 and all(tr.line.dash == "dash" for tr in b)
     assert sum(tr.showlegend for tr in b) == 1
+    # B's acceleration is coloured by its limits too, dashed, in groups of its own.
+    b_limits = [tr for tr in fig.data if tr.legendgroup.startswith("B-limit-")]
+    assert {tr.name for tr in b_limits} >= {"B: power"} and all(tr.line.dash == "dash" for tr in b_limits)
+    assert {tr.line.color for tr in b_limits} <= set(figures.LIMIT_COLOURS.values())
+    assert b[0].name == "B: Ducati 848 (thesis), as published"      # never "(thesis) (published)"
     # The published run's front load goes below -300 N only in the first instants: the axis stays readable.
     assert fig.layout.yaxis5.range[0] >= -400
     # Each column's two panels share one time axis, labelled once under the bottom panel.
     assert [fig.layout[f"xaxis{i or ''}"].matches for i in (0, 2, 3)] == ["x4", "x5", "x6"]
     assert fig.layout.xaxis2.showticklabels is False and fig.layout.xaxis5.title.text == "time (s)"
-    assert {a.font.size for a in fig.layout.annotations} == {12}    # the long load titles fit their panels
+    assert {a.font.size for a in fig.layout.annotations} == {12}
+    titles = [a.text for a in fig.layout.annotations]
+    assert titles == ["speed (km/h)", "acceleration (m/s²)", "aerodynamic drag (N)", "engine force (N)",
+                      "front wheel load (N)", "rear wheel load (N)"]
+    # At 1440 px a panel is about 300 px wide: 12 px titles of up to 22 characters (~7 px each) fit it.
+    assert max(map(len, titles)) <= 22
 
 
 def test_tyre_section_is_to_scale():
@@ -81,11 +91,14 @@ def test_gearing_figures():
     assert np.nanmax(thrust[0].y) == pytest.approx(np.max(c.thrust[0][c.in_range[0]]))
     assert any("wheelie" in tr.name for tr in thrust) and any("traction" in tr.name for tr in thrust)
     assert len(f.layout.shapes) == len(c.shift_speed) and all(sh.xref == "x2" for sh in f.layout.shapes)
-    # The legend lists the thrust panel; every gear line of a setup, in either panel, toggles with it.
-    assert not any(tr.showlegend for tr in speed) and {tr.legendgroup for tr in f.data if "gear" in tr.name} == {"A"}
+    # The legend lists the thrust panel; a gear's speed line toggles with its thrust line.
+    assert not any(tr.showlegend for tr in speed)
+    groups = [tr.legendgroup for tr in f.data if "gear" in tr.name]
+    assert sorted(set(groups)) == [f"A gear {g}" for g in range(1, 7)] and all(groups.count(g) == 2 for g in groups)
     g = sprocket_grid(S, np.array([14, 15]), np.array([38, 39, 40]))
     h = as_figure(figures.heatmap_figure, g, "time_0_200")
     assert np.allclose(h.data[0].z, g["time_0_200"])
+    assert h.data[1].x == tuple(r for _, r in figures.best_cells(g, "time_0_200"))
 
 
 def test_heatmap_labels_unreached_cells():
@@ -118,6 +131,12 @@ def test_acceleration_sliders_never_plot_nan(front, rear, primary, mass, cda, cg
         assert not np.any(np.isinf(y)), name
     for name, y in ys(fig, with_gaps=False):
         assert np.all(np.isfinite(y)), name
+    # The axes hold every value of a corrected run (shift spikes included).
+    if variant == "corrected":
+        for i, (name, _, scale, _) in enumerate(figures.PANELS, 1):
+            lo, hi = fig.layout[f"yaxis{i if i > 1 else ''}"].range
+            y = getattr(run, name) * scale
+            assert lo <= np.nanmin(y) and np.nanmax(y) <= hi, name
     # Every limit that governs a plotted instant has its coloured segment.
     groups = {tr.legendgroup for tr in fig.data}
     shown = run.limit[figures.decimate_index(run.acceleration, 2 * figures.MAX_POINTS)]
@@ -173,7 +192,9 @@ def _every_figure():
     yield "heatmap", figures.heatmap_figure(sprocket_grid(S, np.array([14, 15]), np.array([38, 39])), "top_speed")
     for build in (figures.turn_figure, figures.tyre_forces_figure, figures.thrust_steer_figure):
         yield build.__name__, build({"A": res})
-    yield "roll_family", figures.roll_family_figure(fam, "speed", "speed (m/s)")
+    yield "roll_family", figures.roll_family_figure(fam, "speed")
+    yield "difference", figures.difference_figure({"A": run, "B": simulate_corrected(S, AccelerationOptions(
+        friction_coefficient=0.9))})
     yield "roll_angle", figures.roll_angle_figure(np.degrees(ideal), {"180 mm": roll_angle(ideal, cg_height=0.5,
                                                                                           section_radius=0.09)})
     yield "riding_style", figures.riding_style_figure({"A upright": 0.7, "D hanging off": roll_angle(
@@ -195,3 +216,142 @@ def test_every_figure_is_valid_plotly_and_sent_as_json(name, fig):
     first = np.asarray(fig["data"][0].get("y", fig["data"][0].get("z")), dtype=float)
     assert np.allclose(np.asarray(sent["data"][0].get("y", sent["data"][0].get("z")), dtype=float), first,
                        equal_nan=True)
+
+
+def _rgb(colour: str) -> np.ndarray:
+    return np.array([int(colour[i:i + 2], 16) for i in (1, 3, 5)], dtype=float)
+
+
+def test_setup_colours_never_collide_with_limit_or_gear_colours():
+    a, b = figures.COLOURS["A"], figures.COLOURS["B"]
+    others = list(figures.LIMIT_COLOURS.values()) + figures.GEAR_COLOURS + ["#000000"]
+    for c in (a, b):
+        assert min(np.linalg.norm(_rgb(c) - _rgb(o)) for o in others) > 60, c
+    assert np.linalg.norm(_rgb(a) - _rgb(b)) > 100
+    # Gear colours are distinct from each other and from the thrust panel's limit lines.
+    gears = figures.GEAR_COLOURS
+    assert min(np.linalg.norm(_rgb(g) - _rgb(h)) for i, g in enumerate(gears) for h in gears[i + 1:]) > 40
+    for g in gears:
+        for lim in ("wheelie", "traction", "shifting"):
+            assert np.linalg.norm(_rgb(g) - _rgb(figures.LIMIT_COLOURS[lim])) > 60
+
+
+def test_gearing_figure_one_colour_per_gear():
+    curves = thrust_curves(S, np.linspace(1, 90, 60))
+    f = figures.gearing_figure({"A": gearing_table(S), "B": gearing_table(S)}, {"A": curves, "B": curves}, 11000)
+    for g in range(1, 7):
+        lines = [tr for tr in f["data"] if tr["name"] in (f"A gear {g}", f"B gear {g}")]
+        assert len(lines) == 4 and {tr["line"]["color"] for tr in lines} == {figures.gear_colour(g)}
+        assert [tr["line"]["dash"] for tr in lines if tr["name"].startswith("B")] == ["dash", "dash"]
+    assert len({figures.gear_colour(g) for g in range(1, 7)}) == 6
+    two = figures.two_gears_figure({"gear 1": simulate_corrected(S, AccelerationOptions(shifting=False)),
+                                    "gear 3": simulate_corrected(S, AccelerationOptions(shifting=False,
+                                                                                        start_gear=3))})
+    assert [tr["line"]["color"] for tr in two["data"][::2]] == [figures.gear_colour(1), figures.gear_colour(3)]
+
+
+def _grid(values, metric="time_0_200"):
+    z = np.asarray(values, dtype=float)
+    front, rear = np.broadcast_arrays(np.arange(14, 14 + z.shape[0])[:, None], np.arange(38, 38 + z.shape[1])[None])
+    return {metric: z, "front": front, "rear": rear}
+
+
+def test_heatmap_names_and_rings_the_best_cells_ties_at_shown_precision():
+    g = _grid([[7.80, 7.731], [7.734, np.nan]])
+    assert figures.best_cells(g, "time_0_200") == [(14, 39), (15, 38)]      # 7.731 and 7.734 both show 7.73
+    h = figures.heatmap_figure(g, "time_0_200")
+    ring = h["data"][1]
+    assert list(ring["x"]) == [39, 38] and list(ring["y"]) == [14, 15]
+    assert "lower is better" in h["layout"]["title"]["text"] and "Best: 14/39, 15/38" in h["layout"]["title"]["text"]
+    assert "7.73 s" in h["layout"]["title"]["text"]
+    top = _grid([[80.0, 82.0]], "top_speed")          # m/s: 288.0 and 295.2 km/h, higher is better
+    assert figures.best_cells(top, "top_speed") == [(14, 39)]
+    assert "higher is better" in figures.heatmap_figure(top, "top_speed")["layout"]["title"]["text"]
+    none = figures.heatmap_figure(_grid([[np.nan]]), "time_0_200")
+    assert "No pair reaches it" in none["layout"]["title"]["text"]
+
+
+def test_heatmap_scores_every_metric_and_labels_every_tooth():
+    g = sprocket_grid(S, np.arange(12, 19), np.arange(34, 53), AccelerationOptions(duration=12.0))
+    for metric, (label, unit, scale, _, lower) in figures.GRID_METRICS.items():
+        h = as_figure(figures.heatmap_figure, g, metric)
+        z = np.asarray(h.data[0].z, dtype=float)
+        assert np.allclose(z, g[metric] * scale, equal_nan=True), metric
+        assert h.layout.xaxis.tickmode == "linear" and h.layout.xaxis.dtick == 1 and h.layout.xaxis.tick0 == 34
+        assert h.layout.yaxis.dtick == 1 and h.layout.yaxis.tick0 == 12
+        assert h.data[0].textfont.size == 9                     # 19 columns: the smaller cell text
+        f, r = figures.best_cells(g, metric)[0]
+        best = np.nanmin(z) if lower else np.nanmax(z)
+        assert z[f - 12, r - 34] == pytest.approx(best, abs=0.01 if unit == "s" else 0.1)
+
+
+def test_difference_figure_matches_the_metrics():
+    from motodyn_core.rectilinear import compute_metrics
+
+    a = simulate_corrected(S)
+    b = simulate_corrected(dataclasses.replace(S, chassis=dataclasses.replace(S.chassis, rear_mass=260.0)))
+    f = figures.difference_figure({"A": a, "B": b})
+    dist, speed = f["data"]
+    ma, mb = compute_metrics(a), compute_metrics(b)
+    at_402 = np.interp(402.336, dist["x"], dist["y"])
+    assert at_402 == pytest.approx(mb.time_quarter_mile - ma.time_quarter_mile, abs=0.01)
+    at_100 = np.interp(100.0, speed["x"], speed["y"])
+    assert at_100 == pytest.approx(mb.time_0_100 - ma.time_0_100, abs=0.01)
+    assert np.nanmin(dist["y"]) >= -1e-9 and np.nanmax(dist["y"]) > 0.05       # heavier B is behind
+    same = figures.difference_figure({"A": a, "B": a})
+    assert np.nanmax(np.abs(same["data"][0]["y"])) == 0 and np.nanmax(np.abs(same["data"][1]["y"])) == 0
+
+
+def test_roll_sweep_draws_display_units_with_units_on_the_axis():
+    r = turn_corrected(S, np.radians([[20.0], [40.0]]), np.radians(np.linspace(1, 12, 20)))
+    f = figures.roll_family_figure(r, "speed")
+    assert f["layout"]["yaxis"]["title"]["text"] == "speed (km/h)"
+    assert np.allclose(f["data"][1]["y"], r.speed[1] * 3.6)
+    for attr, (name, unit, _) in figures.ROLL_QUANTITIES.items():
+        title = figures.roll_family_figure(r, attr)["layout"]["yaxis"]["title"]["text"]
+        assert title == f"{name} ({unit})" and "_" not in name.replace("R_cr", "").replace("N_f", "").replace(
+            "N_r", "").replace("F_sf", "").replace("F_sr", "")
+
+
+def test_published_run_above_the_rev_limit_is_flagged():
+    one = figures.published_flags(simulate_published(S, 1), S)
+    assert len(one) == 1 and "15,670 rpm" in one[0] and "11,000 rpm" in one[0]
+    assert figures.published_flags(simulate_corrected(S), S) == []
+
+
+def _overlap(a, b) -> float:
+    return max(0.0, min(a[1], b[1]) - max(a[0], b[0]))
+
+
+@pytest.mark.parametrize("build", ["acceleration", "turn", "tyre_forces", "gearing", "difference"])
+def test_narrow_variants_stack_the_panels_readably(build):
+    figs = dict(_every_figure())
+    name = {"turn": "turn_figure", "tyre_forces": "tyre_forces_figure"}.get(build, build)
+    fig = figs[name]
+    variants = fig["layout"]["meta"]["narrow"]
+    stacked = [v for v in variants if v["below"] == figures.NARROW][0]["layout"]
+    panels = sorted(k for k in stacked if k.startswith("yaxis"))
+    doms = [stacked[k]["domain"] for k in panels]
+    assert all(stacked[k.replace("y", "x")]["domain"] == [0.0, 1.0] for k in panels)    # one column
+    plot_h = stacked["height"] - stacked["margin"]["t"] - stacked["margin"]["b"]
+    assert min((d[1] - d[0]) * plot_h for d in doms) >= 200                           # panels stay tall
+    assert all(_overlap(d, e) == 0 for i, d in enumerate(doms) for e in doms[i + 1:])
+    assert [a["y"] for a in stacked["annotations"]] == sorted((d[1] for d in doms), reverse=True)
+    go.Figure({"data": fig["data"], "layout": {**fig["layout"], **stacked}})           # a valid layout
+
+
+def test_charts_cannot_be_shared_and_export_under_their_names():
+    import json
+    import os
+
+    from motodyn_ui import plot
+
+    fig = plot.named(figures.thrust_steer_figure({"A": turn_corrected(S, np.radians(30.0), np.radians([2.0, 4.0]))}),
+                     "cornering-figure-32", ["Ducati 848 (thesis)", "My 848"], "corrected")
+    sent = json.loads(plot.spec(fig))["config"]
+    assert sent["showSendToCloud"] is False and "sendChartToCloud" in sent["modeBarButtonsToRemove"]
+    assert sent["plotlyServerURL"] == ""
+    assert sent["toImageButtonOptions"]["filename"] == "motodyn_cornering-figure-32_corrected_ducati-848-thesis_vs_my-848"
+    # The bundle the browser loads is plotly.py's own file, under the one URL built in plot.py.
+    assert os.path.isfile(os.path.join(plot._BUNDLE_DIR, "plotly.min.js"))
+    assert plot.BUNDLE_URL == f"component/{plot._BUNDLE.name}/plotly.min.js"
