@@ -34,9 +34,9 @@ MAX_POINTS = 200
 COLOURS = {"A": "#1f77b4", "B": "#e7298a"}
 LIMIT_COLOURS = {"power": "#2ca02c", "clutch": "#9467bd", "traction": "#ff7f0e", "wheelie": "#d62728",
                  "rev_limiter": "#8c564b", "shifting": "#7f7f7f", "drag_equilibrium": "#17becf"}
-#: One colour per gear, first gear first (ColorBrewer Dark2 and D3 hues, without A's blue, B's magenta,
+#: One colour per gear, first gear first (hues apart from A's blue, B's magenta,
 #: the wheelie red, the traction orange, the shifting grey and the resistance black).
-GEAR_COLOURS = ["#1b9e77", "#6a3d9a", "#e6ab02", "#66a61e", "#a6761d", "#17becf", "#bcbd22", "#8c564b"]
+GEAR_COLOURS = ["#1b9e77", "#6a3d9a", "#003f5c", "#66a61e", "#a6761d", "#17becf", "#bcbd22", "#8c564b"]
 
 
 def gear_colour(gear: int) -> str:

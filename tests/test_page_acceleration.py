@@ -22,9 +22,8 @@ def test_defaults_render_figure_20_and_21():
     no_exception(at)
     fig = chart(at, "acc_fig20")
     titles = [a["text"] for a in fig["layout"]["annotations"]]
-    for t in ("speed (Km/h)", "acceleration (m/s2)", "aerodynamic (N)", "engine force (N)",
-              "Dynamic load on the front wheel (N)", "Dynamic load on the rear wheel (N)"):
-        assert t in titles
+    assert titles == ["speed (km/h)", "acceleration (m/s²)", "aerodynamic drag (N)", "engine force (N)",
+                      "front wheel load (N)", "rear wheel load (N)"]
     ref = simulate_corrected(ducati_848())
     tr = speed_trace(at)
     # Decimated for the browser, but the extremes are the core's.
@@ -162,3 +161,61 @@ def test_bad_setup_on_first_run_still_draws_the_widgets_that_fix_it():
     assert not at.get("bidi_component")            # nothing computed, so no chart
     assert at.slider(key="acc_front.A").value == 15   # but every control is there
     assert at.radio(key="acc_variant").value == "corrected"
+
+
+def test_published_run_past_the_rev_limit_is_flagged_at_the_chart():
+    at = app(PAGE)
+    assert not at.warning
+    at.radio(key="acc_variant").set_value("published").run()
+    at.slider(key="acc_gear").set_value(1).run()
+    no_exception(at)
+    flags = [w.value for w in at.warning]
+    assert len(flags) == 1 and "15,670 rpm" in flags[0] and "11,000 rpm rev limit" in flags[0]
+
+
+def test_editing_b_with_the_overlay_off_says_so_at_the_controls():
+    at = app(PAGE)
+    at.session_state["edit_target"] = "B"
+    at.run()
+    assert any("sliders edit setup B" in w.value and "Overlay setup B on A" in w.value for w in at.warning)
+    at.session_state["compare"] = True
+    at.run()
+    assert not any("sliders edit setup B" in w.value for w in at.warning)
+
+
+def test_b_minus_a_view():
+    at = app(PAGE)
+    at.radio(key="acc_view").set_value("B - A: time difference").run()
+    no_exception(at)
+    assert "Overlay setup B on A" in at.info[0].value and not at.get("bidi_component")
+    at.session_state["compare"] = True
+    at.session_state["edit_target"] = "B"
+    at.run()
+    at.slider(key="acc_mass.B").set_value(260.0).run()
+    no_exception(at)
+    fig = chart(at, "acc_diff")
+    a = compute_metrics(simulate_corrected(at.session_state["setup_A"]))
+    b = compute_metrics(simulate_corrected(at.session_state["setup_B"]))
+    dist = fig["data"][0]
+    assert np.interp(402.336, np.asarray(dist["x"], dtype=float), np.asarray(dist["y"], dtype=float)) == pytest.approx(b.time_quarter_mile - a.time_quarter_mile,
+                                                                     abs=0.01)
+    assert fig["layout"]["meta"]["filename"] == ("motodyn_acceleration-b-minus-a_corrected_ducati-848-thesis"
+                                                 "_vs_ducati-848-thesis")
+
+
+@pytest.mark.parametrize("variant", ["corrected", "published"])
+def test_setup_sliders_take_the_shared_ranges(variant):
+    from motodyn_ui.figures import RANGES
+
+    at = app(PAGE)
+    at.radio(key="acc_variant").set_value(variant).run()
+    sfx = "_pub" if variant == "published" else ""
+    sec = "published" if variant == "published" else "chassis"
+    keys = {"acc_front": "transmission.front_sprocket", "acc_rear": "transmission.rear_sprocket",
+            "acc_primary": "transmission.primary_ratio", "acc_cda": "vehicle.drag_area",
+            "acc_mass" + sfx: f"{sec}.{'mass' if sfx else 'rear_mass'}",
+            "acc_cgh" + sfx: f"{sec}.{'cg_height' if sfx else 'rear_cg_height'}",
+            "acc_cgb" + sfx: f"{sec}.{'cg_from_rear' if sfx else 'rear_cg_from_rear'}"}
+    for key, path in keys.items():
+        sl = at.slider(key=f"{key}.A")
+        assert (sl.min, sl.max) == RANGES[path][:2], key

@@ -39,6 +39,9 @@ def test_published_variant_and_roll_slider():
     at.slider(key="turn_roll").set_value(30.0).run()
     tq = trace(chart(at, "turn_fig29_33"), "A: torque")
     assert 100 <= np.min(tq["y"]) and np.max(tq["y"]) <= 108
+    # The published torque is an erratum: flagged where it is shown, with its size.
+    note = [w.value for w in at.warning if "as published" in w.value]
+    assert len(note) == 1 and "108 N m" in note[0] and "errata 2 and 7" in note[0]
     at.slider(key="turn_roll").set_value(40.0).run()
     no_exception(at)
     ref = turn_published(ducati_848(), np.radians(40.0), steers())
@@ -72,3 +75,34 @@ def test_overlay_b():
     at.run()
     names = [t["name"] for t in chart(at, "turn_fig29_33")["data"]]
     assert "A" in names and "B" in names
+
+
+def test_roll_sweep_names_and_units():
+    at = app("pages/cornering.py")
+    box = at.selectbox(key="turn_family_q")
+    assert not any("_" in o.replace("R_cr", "").replace("N_f", "").replace("N_r", "").replace("F_sf", "")
+                   .replace("F_sr", "") for o in box.options)
+    assert "speed (km/h)" in box.options
+    box.set_value("speed").run()
+    no_exception(at)
+    fig = chart(at, "turn_family_fig")
+    assert fig["layout"]["yaxis"]["title"]["text"] == "speed (km/h)"
+    ref = turn_corrected(ducati_848(), np.radians([[20.0], [30.0], [40.0], [50.0]]), steers()[None, :])
+    assert np.allclose(fig["data"][0]["y"], ref.speed[0] * 3.6, equal_nan=True)
+
+
+def test_glossary_and_torque_sign_convention():
+    at = app("pages/cornering.py")
+    text = " ".join(m.value for m in at.markdown)
+    for symbol in ("| φ (roll) |", "| δ (steer) |", "| R_cr |", "| F_sf, F_sr |", "| M | handlebar torque | N m |"):
+        assert symbol in text
+    assert "positive turns the handlebar\nfurther into the turn" in text
+    assert "N m" in text and "Nms" not in text
+
+
+def test_caster_and_cg_sliders_share_the_acceleration_pages_ranges():
+    from motodyn_ui.figures import RANGES
+
+    at = app("pages/cornering.py")
+    assert (at.slider(key="turn_cgh.A").min, at.slider(key="turn_cgh.A").max) == RANGES["chassis.rear_cg_height"][:2]
+    assert (at.slider(key="turn_trail.A").min, at.slider(key="turn_trail.A").max) == RANGES["chassis.trail"][:2]

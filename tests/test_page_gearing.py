@@ -31,7 +31,7 @@ def test_heatmap_matches_core_grid():
     heat = trace(chart(at, "gear_heatmap"), "", 0)
     ref = sprocket_grid(ducati_848(), np.arange(13, 18), np.arange(36, 49))
     assert np.allclose(np.asarray(heat["z"], dtype=float).reshape(5, 13), ref["time_0_200"])
-    at.radio(key="grid_metric").set_value("top_speed").run()
+    at.selectbox(key="grid_metric").set_value("top_speed").run()
     heat = trace(chart(at, "gear_heatmap"), "", 0)
     assert np.allclose(np.asarray(heat["z"], dtype=float).reshape(5, 13), ref["top_speed"] * 3.6)
     csv = download(at, "gear_grid_csv").splitlines()
@@ -65,3 +65,28 @@ def test_moving_a_sprocket_does_not_rescore_the_grid(monkeypatch):
     at.slider(key="gear_primary.A").set_value(1.9).run()
     no_exception(at)
     assert len(calls) == 2          # but depends on the rest of the setup
+
+
+def test_heatmap_scores_every_csv_metric_and_names_the_best():
+    at = app("pages/gearing.py")
+    ref = sprocket_grid(ducati_848(), np.arange(13, 18), np.arange(36, 49))
+    assert at.selectbox(key="grid_metric").options == [
+        "0-100 km/h time (s, lower is better)", "0-200 km/h time (s, lower is better)",
+        "1/4 mile time (s, lower is better)", "top speed (km/h, higher is better)"]
+    for metric in ("time_0_100", "time_quarter_mile"):
+        at.selectbox(key="grid_metric").set_value(metric).run()
+        no_exception(at)
+        fig = chart(at, "gear_heatmap")
+        z = np.round(ref[metric], 2)
+        i, j = np.nonzero(z == np.nanmin(z))
+        assert f"Best: {13 + i[0]}/{36 + j[0]}" in fig["layout"]["title"]["text"]
+        assert f"{np.nanmin(ref[metric]):.2f} s" in fig["layout"]["title"]["text"]
+        assert list(fig["data"][1]["x"]) == [36 + b for b in j] and list(fig["data"][1]["y"]) == [13 + a for a in i]
+    assert at.slider(key="grid_rear").max == 52 and at.slider(key="gear_rear.A").max == 52
+
+
+def test_editing_b_with_the_overlay_off_says_so():
+    at = app("pages/gearing.py")
+    at.session_state["edit_target"] = "B"
+    at.run()
+    assert any("sliders edit setup B" in w.value for w in at.warning)
