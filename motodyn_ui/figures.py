@@ -17,6 +17,7 @@ from __future__ import annotations
 import copy
 import functools
 import math
+import textwrap
 
 import numpy as np
 import plotly.io as pio
@@ -102,8 +103,45 @@ def _template(name: str) -> dict:
     return pio.templates[name].to_plotly_json()
 
 
+def _wrap(text: str, width: int) -> str:
+    """``text`` broken into lines of at most ``width`` characters at spaces, Plotly's ``<br>`` kept."""
+    return "<br>".join(line for part in text.split("<br>") for line in textwrap.wrap(part, width) or [""])
+
+
+#: Title lines [characters] and font [px] per chart width: the base, below 900 px, below NARROW.
+_TITLE_FITS = [(None, 70, 17), (900, 44, 15), (NARROW, 28, 14)]
+
+
+def _fit_title(layout: dict) -> None:
+    """Break the title into lines that fit the chart at each width (wider titles ran off narrow charts).
+
+    Adds the breaks for narrower charts to the layout variants of ``layout.meta.narrow`` (see
+    motodyn_ui.plot); each added line grows the top margin and the height by 20 px.
+    """
+    text = layout["title"]["text"]
+    lines0 = text.count("<br>") + 1
+    base_margin, base_height = dict(layout.get("margin") or _BASE["margin"]), layout["height"]
+    size0 = layout["title"].get("font", {}).get("size", 17)
+    variants = layout.setdefault("meta", {}).setdefault("narrow", [])
+    for below, width, size in _TITLE_FITS:
+        if below is None:
+            patch = layout
+        else:
+            patch = next((v["layout"] for v in variants if v["below"] == below), None)
+            if patch is None:
+                patch = {}
+                variants.append({"below": below, "layout": patch})
+        wrapped = _wrap(text, width)
+        extra = 20 * (wrapped.count("<br>") + 1 - lines0)
+        margin = dict(patch.get("margin", base_margin))
+        margin["t"] += extra
+        patch.update(margin=margin, height=patch.get("height", base_height) + extra,
+                     title=dict(layout["title"], text=wrapped, font=dict(size=min(size, size0))))
+
+
 def _figure(data: list, layout: dict, template: str = "plotly") -> dict:
     """The figure dict, with the parts of a Plotly template that its traces use (go.Figure adds the default)."""
+    _fit_title(layout)
     tpl = _template(template)
     types = {tr.get("type", "scatter") for tr in data}
     layout["template"] = {"layout": tpl["layout"], "data": {k: v for k, v in tpl["data"].items() if k in types}}
@@ -185,13 +223,13 @@ def tyre_section_figure(tyre: TyreSize, code: str) -> dict:
     data = [dict(type="scatter", x=np.r_[xs, xs[0]], y=np.r_[ys, ys[0]], fill="toself", mode="lines",
                  name="tyre", line=dict(color="#333"), fillcolor="rgba(60,60,60,0.35)")]
     lim = max(w, h * 2) * 0.75 + 40
-    lay = _layout(f"Cross-section of {code} (to scale)", 320, showlegend=False, hovermode="closest",
-                  margin=dict(l=50, r=20, t=60, b=40),
+    lay = _layout(f"Cross-section of {code}<br>(to scale)", 340, showlegend=False, hovermode="closest",
+                  margin=dict(l=50, r=20, t=80, b=40),
                   shapes=[dict(type="rect", x0=-half, x1=half, y0=-25, y1=0, fillcolor="#bbb",
                                line=dict(color="#888"))],
                   annotations=[dict(x=0, y=h + 12, text=f"W = {w:.0f} mm", showarrow=False),
-                               dict(x=half + 30, y=h / 2, text=f"H = {h:.1f} mm", showarrow=False,
-                                    xanchor="left"),
+                               # Inside the section: beside it, the label ran off charts in narrow columns.
+                               dict(x=0, y=yc + t * 0.55, text=f"H = {h:.1f} mm", showarrow=False),
                                dict(x=0, y=yc, text=f"t = {t:.0f} mm", showarrow=False),
                                dict(x=0, y=-12, text="rim", showarrow=False)],
                   xaxis=dict(range=[-lim, lim], title=dict(text="mm")),

@@ -18,8 +18,8 @@ and tests/test_browser.py fetches it from a live server and checks the Plotly.js
 Streamlit or Plotly upgrade that moves it fails that test by name instead of leaving blank charts.
 
 A figure may carry layout variants for narrow charts in ``layout.meta.narrow`` (a list of
-``{"below": px, "layout": patch}``, see :mod:`motodyn_ui.figures`): the browser draws with the
-patch of the smallest ``below`` that the chart's width is under, and redraws when a resize
+``{"below": px, "layout": patch}``, see :mod:`motodyn_ui.figures`): the browser applies, widest
+first, the patch of every ``below`` that the chart's width is under, and redraws when a resize
 crosses one. Subplots are laid out in fractions of the chart, so this is the only way six panels
 stay readable on a phone.
 
@@ -62,18 +62,20 @@ function loadPlotly() {
   return window.__motodynPlotly;
 }
 
-// The layout for the chart's width: the base, patched by the narrowest variant it fits under.
+// The layout for the chart's width: the base, patched by every variant it is narrower than, widest first.
 function layoutFor(layout, width) {
   const variants = ((layout.meta || {}).narrow || []).filter((v) => width < v.below)
-    .sort((a, b) => a.below - b.below);
-  if (!variants.length) return [layout, 0];
-  const patch = variants[0].layout, out = Object.assign({}, layout);
-  for (const k of Object.keys(patch)) {
-    const base = layout[k], p = patch[k];
-    out[k] = base && p && typeof base === "object" && typeof p === "object" && !Array.isArray(p)
-      ? Object.assign({}, base, p) : p;
+    .sort((a, b) => b.below - a.below);
+  let out = layout;
+  for (const v of variants) {
+    out = Object.assign({}, out);
+    for (const [k, p] of Object.entries(v.layout)) {
+      const base = out[k];
+      out[k] = base && p && typeof base === "object" && typeof p === "object" && !Array.isArray(p)
+        ? Object.assign({}, base, p) : p;
+    }
   }
-  return [out, variants[0].below];
+  return [out, variants.length ? variants[variants.length - 1].below : 0];
 }
 
 function draw(div, Plotly) {
@@ -96,7 +98,7 @@ export default function ({ data, parentElement }) {
     parentElement.appendChild(div);
     // A resize that crosses a variant's width redraws with that variant; others only resize.
     new ResizeObserver(() => {
-      if (!div.__motodynFig || !window.Plotly || !div.isConnected) return;
+      if (div.__motodynVariant === undefined || !window.Plotly || !div.isConnected) return;   // not drawn yet
       const [, variant] = layoutFor(div.__motodynFig.layout, parentElement.clientWidth);
       if (variant !== div.__motodynVariant) draw(div, window.Plotly);
     }).observe(parentElement);

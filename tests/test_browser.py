@@ -73,6 +73,60 @@ def test_chart_is_redrawn_in_place_and_freed_when_replaced(page):
     assert pg.locator(".js-plotly-plot").count() == 1 and pg.locator(ERRORS).count() == 0
 
 
+WIDTHS = [(1440, 900), (800, 1000), (390, 844)]
+# Bounding boxes of every chart's subplot titles and main title, and of its plot area: what must not collide.
+TITLES_JS = """() => Array.from(document.querySelectorAll('.js-plotly-plot')).map(g => {
+  const box = g.getBoundingClientRect();
+  const titles = Array.from(g.querySelectorAll('.annotation-text, .gtitle'))
+    .map(t => { const r = t.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom, t.textContent]; })
+    .filter(r => r[2] > r[0]);
+  const panels = Array.from(g.querySelectorAll('.subplot .bg, .nsewdrag'))
+    .map(p => { const r = p.getBoundingClientRect(); return [r.width, r.height]; });
+  return {width: box.width, left: box.left, right: box.right, titles, panels};
+})"""
+
+
+def _collide(a, b) -> bool:
+    return min(a[2], b[2]) - max(a[0], b[0]) > 1 and min(a[3], b[3]) - max(a[1], b[1]) > 1
+
+
+@pytest.mark.parametrize("width, height", WIDTHS, ids=[str(w[0]) for w in WIDTHS])
+@pytest.mark.parametrize("path, name, charts", [p for p in PAGES if p[2]], ids=[p[1] for p in PAGES if p[2]])
+def test_charts_read_at_every_width(browser, path, name, charts, width, height):
+    # Screenshots of every chart page at a desktop, a laptop beside a sidebar, and a phone width.
+    url, b = browser
+    ctx = b.new_context(viewport={"width": width, "height": height})
+    pg = ctx.new_page()
+    try:
+        open_page(pg, url, path, charts)
+        pg.screenshot(path=str(ARTIFACTS / f"{name}-{width}.png"), full_page=True)
+        assert pg.locator(ERRORS).count() == 0
+        for chart in pg.evaluate(TITLES_JS):
+            titles = chart["titles"]
+            for i, t in enumerate(titles):
+                assert t[0] >= chart["left"] - 1 and t[2] <= chart["right"] + 1, (name, width, t[4])
+                for u in titles[i + 1:]:
+                    assert not _collide(t, u), (name, width, t[4], u[4])
+            # Every panel at least 150 px each way (six panels in 326 px were about 90 px wide).
+            assert all(w >= 150 and h >= 150 for w, h in chart["panels"]), (name, width, chart["panels"])
+    finally:
+        ctx.close()
+
+
+def test_plotly_bundle_is_served_where_plot_py_says(browser):
+    # plot.BUNDLE_URL is Streamlit's component file URL, not a public API: an upgrade that moves it fails here.
+    import urllib.request
+
+    from plotly.offline import get_plotlyjs_version
+
+    from motodyn_ui import plot
+
+    url, _ = browser
+    with urllib.request.urlopen(f"{url}/{plot.BUNDLE_URL}", timeout=30) as r:
+        head = r.read(4000).decode("utf-8", "replace")
+    assert f"plotly.js v{get_plotlyjs_version()}" in head
+
+
 def test_csv_download(page):
     url, pg = page
     open_page(pg, url, "acceleration", 1)
@@ -95,7 +149,7 @@ def test_setup_upload_bad_then_good(page, tmp_path):
     good = tmp_path / "good.json"
     d = json.loads(setup_to_json(ducati_848()))
     d["name"] = "Lighter 848"
-    d["vehicle"]["mass"] = 230.0
+    d["chassis"]["rear_mass"] = 200.0
     good.write_text(json.dumps(d))
     pg.locator('[data-testid="stFileUploaderDropzoneInput"]').last.set_input_files(str(good))
     settle(pg)
@@ -108,7 +162,7 @@ def test_link_reproduces_a_setup(page):
     import dataclasses
     url, pg = page
     s = ducati_848()
-    s = dataclasses.replace(s, name="Linked 848", vehicle=dataclasses.replace(s.vehicle, mass=300.0))
+    s = dataclasses.replace(s, name="Linked 848", chassis=dataclasses.replace(s.chassis, rear_mass=300.0))
     pg.goto(f"{url}/?a={encode_setup(s)}")
     pg.wait_for_selector('[data-testid="stApp"]')
     settle(pg)
