@@ -123,6 +123,7 @@ def _fit_title(layout: dict) -> None:
     base_margin, base_height = dict(layout.get("margin") or _BASE["margin"]), layout["height"]
     size0 = layout["title"].get("font", {}).get("size", 17)
     variants = layout.setdefault("meta", {}).setdefault("narrow", [])
+    panel_titles = any(v["layout"].get("annotations") for v in variants)      # a grid's subplot titles
     for below, width, size in _TITLE_FITS:
         if below is None:
             patch = layout
@@ -132,11 +133,19 @@ def _fit_title(layout: dict) -> None:
                 patch = {}
                 variants.append({"below": below, "layout": patch})
         wrapped = _wrap(text, width)
-        extra = 20 * (wrapped.count("<br>") + 1 - lines0)
+        extra = 22 * (wrapped.count("<br>") + 1 - lines0)
         margin = dict(patch.get("margin", base_margin))
         margin["t"] += extra
-        patch.update(margin=margin, height=patch.get("height", base_height) + extra,
-                     title=dict(layout["title"], text=wrapped, font=dict(size=min(size, size0))))
+        height = patch.get("height", base_height) + extra
+        if below == NARROW and not panel_titles and layout.get("showlegend", True):
+            # The legend under the plot wraps to several rows on a phone: room for it, not the plot's.
+            margin["b"] += 100
+            height += 100
+        # Hung from the top of the chart, so its lines grow into the margin made for them (Plotly
+        # centres a title in the top margin, where a second line ran into the panels' titles).
+        patch.update(margin=margin, height=height,
+                     title=dict(layout["title"], text=wrapped, font=dict(size=min(size, size0)), yref="container",
+                                y=1, yanchor="top", pad=dict(t=8)))
 
 
 def _figure(data: list, layout: dict, template: str = "plotly") -> dict:
@@ -229,8 +238,8 @@ def tyre_section_figure(tyre: TyreSize, code: str) -> dict:
                                line=dict(color="#888"))],
                   annotations=[dict(x=0, y=h + 12, text=f"W = {w:.0f} mm", showarrow=False),
                                # Inside the section: beside it, the label ran off charts in narrow columns.
-                               dict(x=0, y=yc + t * 0.55, text=f"H = {h:.1f} mm", showarrow=False),
-                               dict(x=0, y=yc, text=f"t = {t:.0f} mm", showarrow=False),
+                               dict(x=0, y=yc + t * 0.6, text=f"H = {h:.1f} mm", showarrow=False),
+                               dict(x=0, y=yc + t * 0.25, text=f"t = {t:.0f} mm", showarrow=False),
                                dict(x=0, y=-12, text="rim", showarrow=False)],
                   xaxis=dict(range=[-lim, lim], title=dict(text="mm")),
                   yaxis=dict(range=[-40, h + 40], title=dict(text="mm"), scaleanchor="x", scaleratio=1))

@@ -109,22 +109,22 @@ if rolls:
 st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
 s = state.get("A")
 h = mass_properties(s).cg_height
-q1, q2 = st.columns(2)
+# Full width each: beside each other, at 800 px with the sidebar, a chart had 180 px.
 ideal = np.radians(np.linspace(0, 55, 56))
 curves = {f"{w} mm tyre, h = {h:.3f} m": roll_angle(ideal, cg_height=h, section_radius=w / 2000)
           for w in (120, 160, 180, 200)}
 curves[f"supermotard: 180 mm, h = {h + 0.15:.3f} m"] = roll_angle(ideal, cg_height=h + 0.15,
                                                                   section_radius=0.09)
-page.chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig", where=q1)
-with q2:
-    ideal_one = st.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
-    rider = st.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
-    shift = st.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
-    styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
-    rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
-                                    cg_offset=combined_cg_offset(mass_properties(s).mass, rider, y))
-                   for name, y in styles.items()}
-    page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
+page.chart(figures.roll_angle_figure(np.degrees(ideal), curves), key="turn_roll_fig")
+q1, q2, q3 = st.columns(3)
+ideal_one = q1.slider("Ideal roll for the turn (deg)", 5.0, 55.0, step=0.5, key=k("turn_ideal", 40.0))
+rider = q2.slider("Rider mass (kg)", 40.0, 120.0, step=1.0, key=k("turn_rider", 75.0))
+shift = q3.slider("Rider's lean out of the plane (m)", 0.05, 0.40, step=0.01, key=k("turn_shift", 0.20))
+styles = {"A upright": 0.0, "B leaning out": -shift / 2, "C knee down": shift / 2, "D hanging off": shift}
+rolls_style = {name: roll_angle(math.radians(ideal_one), cg_height=h, section_radius=s.section_radius,
+                                cg_offset=combined_cg_offset(mass_properties(s).mass, rider, y))
+               for name, y in styles.items()}
+page.chart(figures.riding_style_figure(rolls_style), key="turn_style_fig")
 
 with st.expander("Symbols and sign conventions"):
     st.markdown(GLOSSARY)

@@ -73,7 +73,8 @@ def test_chart_is_redrawn_in_place_and_freed_when_replaced(page):
     assert pg.locator(".js-plotly-plot").count() == 1 and pg.locator(ERRORS).count() == 0
 
 
-WIDTHS = [(1440, 900), (800, 1000), (390, 844)]
+# Tall viewports, so that a screenshot holds the whole page (Streamlit scrolls inside its main area).
+WIDTHS = [(1440, 2400), (800, 4200), (390, 5000)]
 # Bounding boxes of every chart's subplot titles and main title, and of its plot area: what must not collide.
 TITLES_JS = """() => Array.from(document.querySelectorAll('.js-plotly-plot')).map(g => {
   const box = g.getBoundingClientRect();
