@@ -145,7 +145,7 @@ def _fit_title(layout: dict) -> None:
         # centres a title in the top margin, where a second line ran into the panels' titles).
         patch.update(margin=margin, height=height,
                      title=dict(layout["title"], text=wrapped, font=dict(size=min(size, size0)), yref="container",
-                                y=1, yanchor="top", pad=dict(t=8)))
+                                y=1, yanchor="top", pad=dict(t=14)))
 
 
 def _figure(data: list, layout: dict, template: str = "plotly") -> dict:

@@ -96,15 +96,15 @@ for lab, res in results.items():
                       setup_name=state.get(lab).name, key=f"turn_csv_{lab}")
 
 st.subheader("Roll sweep")
-r1, r2 = st.columns([1, 3])
+r1, r2 = st.columns(2)   # the controls side by side, the chart under them at the page's width
 rolls = r1.multiselect("Roll angles (deg)", [10, 15, 20, 25, 30, 35, 40, 45, 50, 55],
                        key=k("turn_family", [20, 30, 40, 50]))
-quantity = r1.selectbox("Quantity", list(figures.ROLL_QUANTITIES), key=k("turn_family_q", "torque"),
+quantity = r2.selectbox("Quantity", list(figures.ROLL_QUANTITIES), key=k("turn_family_q", "torque"),
                         format_func=lambda q: "{} ({})".format(*figures.ROLL_QUANTITIES[q][:2]))
 if rolls:
     fam = cached.turning(state.get("A"), variant, tuple(np.radians(sorted(rolls))), steers)
     page.chart(plot.named(figures.roll_family_figure(fam, quantity), f"cornering-roll-sweep-{quantity}",
-                          [state.get("A").name], variant), key="turn_family_fig", where=r2)
+                          [state.get("A").name], variant), key="turn_family_fig")
 
 st.subheader("Roll angle, tyre width and riding style (2.3.1-2.3.2)")
 s = state.get("A")
