@@ -116,7 +116,7 @@ def _fit_title(layout: dict) -> None:
     """Break the title into lines that fit the chart at each width (wider titles ran off narrow charts).
 
     Adds the breaks for narrower charts to the layout variants of ``layout.meta.narrow`` (see
-    motodyn_ui.plot); each added line grows the top margin and the height by 20 px.
+    motodyn_ui.plot); each added line grows the top margin and the height by 22 px.
     """
     text = layout["title"]["text"]
     lines0 = text.count("<br>") + 1
