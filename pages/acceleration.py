@@ -115,7 +115,7 @@ with controls:
     with c3:
         state.bound(st.slider, f"{'Mass with rider (Table 5)' if pub else 'Rear frame with rider'}, kg ({which})",
                     mass, key="acc_mass" + sfx, **figures.slider_range(mass))
-        state.bound(st.slider, f"Drag area C_D·A, m² ({which})", "vehicle.drag_area", key="acc_cda",
+        state.bound(st.slider, f"Drag area C_D*A, m² ({which})", "vehicle.drag_area", key="acc_cda",
                     **figures.slider_range("vehicle.drag_area"))
     with c4:
         state.bound(st.slider, f"{'CG height (Table 5)' if pub else 'Rear frame CG height'}, m ({which})",
