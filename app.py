@@ -9,6 +9,7 @@ if state.init():
     # Once per session: the browser keeps the page config across reruns, and each resend costs it a
     # title, favicon and layout update on every slider move.
     st.set_page_config(page_title="motodyn", page_icon=":material/two_wheeler:", layout="wide")
+    state.replace_history()
 
 pages = [
     st.Page("pages/home.py", title="Home", icon=":material/home:", default=True),

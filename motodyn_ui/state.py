@@ -99,13 +99,27 @@ def with_field(setup: Setup, path: str, value: Any) -> Setup:
     return dataclasses.replace(setup, **{sec: section})
 
 
+EDITED = " (edited)"
+
+
+def edited_name(name: str) -> str:
+    """The name of a setup changed by a slider: ``"... (edited)"``, once, within the 80-character limit."""
+    if name.endswith(EDITED):
+        return name
+    return name[:80 - len(EDITED)] + EDITED
+
+
 def _apply(which: str, path: str, wkey: str, to_si: Callable[[Any], Any]) -> None:
+    old = get(which)
     try:
-        new = with_field(get(which), path, to_si(st.session_state[wkey]))
+        new = with_field(old, path, to_si(st.session_state[wkey]))
     except ValidationError as exc:
         flash(f"Setup {which} unchanged: {exc}")
         st.session_state["_sync"].pop(wkey, None)   # the widget snaps back to the setup
         return
+    if new != old:
+        # A slider edit makes a different machine: a file or chart named after the old one would lie.
+        new = dataclasses.replace(new, name=edited_name(old.name))
     put(which, new, from_widget=True)
 
 
@@ -154,6 +168,21 @@ def value(key: str, default: Any) -> Any:
     return st.session_state[kept(key, default)]
 
 
+def value_in_range(key: str, default: int | float, lo: int | float, hi: int | float) -> int | float:
+    """:func:`value` of a kept widget whose range follows the setup, brought inside ``[lo, hi]``.
+
+    Call it before the widget is drawn with the same range: a start gear 3 kept from a
+    six-gear setup becomes 2 when the setup has two gears, instead of Streamlit's
+    out-of-range error (which would replace the page's controls by a traceback).
+    """
+    key = kept(key, default)
+    clamped = type(lo)(min(max(st.session_state[key], lo), hi))
+    if clamped != st.session_state[key]:
+        st.session_state[key] = clamped
+        st.session_state[_KEPT][key] = clamped
+    return clamped
+
+
 def remembered(key: str, default: Any) -> Any:
     """The kept value of a widget that is not drawn in this run (see :func:`kept`).
 
@@ -189,8 +218,41 @@ def decode_setup(code: str) -> Setup:
 
 
 def sync_query_params() -> None:
-    """Write both setups into the URL so that a link reproduces the view."""
-    for which in WHICH:
-        code = encode_setup(get(which))
-        if st.query_params.get(which.lower()) != code:
-            st.query_params[which.lower()] = code
+    """Write both setups into the URL so that a link reproduces the view.
+
+    Both in one ``update`` (one message to the browser), and only when they changed: Streamlit's
+    browser side records every query-string message as a new history entry (see
+    :func:`replace_history`).
+    """
+    codes = {which.lower(): encode_setup(get(which)) for which in WHICH}
+    if any(st.query_params.get(k) != code for k, code in codes.items()):
+        st.query_params.update(codes)
+
+
+# Streamlit (1.68) has no public way to rewrite the address without a new history entry: its
+# browser side calls history.pushState for every query-string change. Page switches clear the
+# query string, so each page cost three entries (page, then a, then b) and Back three presses.
+# This script makes a pushState that keeps the path a replaceState: a page switch still adds
+# one entry, a setup change in the address adds none. tests/test_browser_setup.py
+# (test_back_takes_one_press_per_page) fails if a Streamlit upgrade changes either side.
+_REPLACE_SAME_PAGE_HISTORY = """<script>
+if (!window.__motodynHistory) {
+  window.__motodynHistory = true;
+  const push = window.history.pushState.bind(window.history);
+  window.history.pushState = function (data, unused, url) {
+    const next = new URL(url, window.location.href);
+    if (next.pathname === window.location.pathname) {
+      return window.history.replaceState(data, unused, url);
+    }
+    return push(data, unused, url);
+  };
+}
+</script>"""
+
+
+def replace_history() -> None:
+    """Install, in the browser, the rule that a setup change in the address adds no history entry.
+
+    Call once per session (a new browser page is a new session); the rule stays in the page.
+    """
+    st.html(_REPLACE_SAME_PAGE_HISTORY, unsafe_allow_javascript=True)
