@@ -51,17 +51,23 @@ def slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9]+", "-", text).strip("-").lower() or "setup"
 
 
-def csv_download(label: str, columns, *, what: str, variant: str, setup_name: str, key: str) -> None:
+def csv_download(label: str, columns, *, what: str, variant: str, setup_name: str, key: str,
+                 which: str | None = None) -> None:
     """A download button for columns as CSV, named after what, variant and setup.
 
-    ``columns`` is a dict of columns or a function returning one. The CSV is made
-    when the button is clicked: formatting thousands of rows on every rerun, and
+    ``which`` ("A" or "B") goes into the file name, so that A's and B's files never share a
+    name when the setups do; without it, a ``key`` ending in ``_A`` or ``_B`` (every page's
+    per-setup buttons) gives it. ``columns`` is a dict of columns or a function returning
+    one. The CSV is made when the button is clicked: formatting thousands of rows on every rerun, and
     re-rendering a button whose file changed, cost more than the physics.
     """
     def make() -> str:
         return to_csv(columns() if callable(columns) else columns)
 
-    st.download_button(label, data=make, file_name=f"motodyn_{what}_{variant}_{slug(setup_name)}.csv",
+    if which is None and key[-2:] in ("_A", "_B"):
+        which = key[-1]
+    part = f"{which}_" if which else ""
+    st.download_button(label, data=make, file_name=f"motodyn_{what}_{variant}_{part}{slug(setup_name)}.csv",
                        mime="text/csv", key=key, on_click="ignore")
 
 

@@ -22,7 +22,8 @@ v = state.value
 controls = st.container()
 left, right = st.columns([2, 5])
 variant = v("acc_variant", "corrected")
-gear = v("acc_gear", 1 if variant == "corrected" else 4)
+gear = state.value_in_range("acc_gear", 1 if variant == "corrected" else 4,
+                            1, len(state.get(which).transmission.gears))
 shown = v("acc_options", False)
 
 
@@ -61,7 +62,7 @@ if computed:
         if view == VIEWS[0]:
             page.chart(figures.acceleration_figure(runs), key="acc_fig20")
         else:
-            gear2 = v("acc_gear2", 2)
+            gear2 = state.value_in_range("acc_gear2", 2, 1, len(setups["A"].transmission.gears))
             single = dataclasses.replace(options, shifting=False)
             pair = page.compute_or_last("two_gears", lambda: {
                 f"{'' if lab == 'A' else 'B: '}gear {g}":

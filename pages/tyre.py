@@ -10,8 +10,9 @@ from motodyn_ui import figures, page, state
 
 page.header("Tyre calculator", "tire.m: a size code such as 180/55-17 or 180/55 ZR17 gives the tyre's dimensions.")
 
-code = st.text_input("Tyre size code", key=state.kept("tyre_code", state.get(state.edit_target()).tyres.rear))
-code, tyre = page.compute_or_last("tyre", lambda: (code, parse_tyre_code(code)), "Not a tyre size") or st.stop()
+typed = st.text_input("Tyre size code", key=state.kept("tyre_code", state.get(state.edit_target()).tyres.rear))
+code, tyre = page.compute_or_last("tyre", lambda: (typed, parse_tyre_code(typed)), "Not a tyre size") or st.stop()
+valid = code == typed   # else the page shows the last valid tyre, which must not be applied as if typed
 
 mm = tyre.as_mm()
 left, right = st.columns([2, 3])
@@ -27,8 +28,10 @@ with left:
     st.caption("Apply as the rear tyre: the corrected models take its radius as the rear wheel's rolling "
                "radius and t as the cross-section radius of the roll angle (the as-published models keep the "
                "thesis's 0.316 m).")
+    if not valid:
+        st.caption(f"The box holds no valid size code: correct it to apply a tyre (the table shows {code}).")
     for which in state.WHICH:
-        if st.button(f"Apply to setup {which}", key=f"tyre_apply_{which}"):
+        if st.button(f"Apply to setup {which}", key=f"tyre_apply_{which}", disabled=not valid):
             s = state.get(which)
             try:
                 new = dataclasses.replace(s, tyres=dataclasses.replace(s.tyres, rear=code))
