@@ -137,15 +137,19 @@ def bound(widget: Callable, label: str, path: str, *, key: str, to_ui: Callable 
     """A widget bound to one field of the edited setup.
 
     ``to_ui`` converts the SI value to the widget's unit, ``to_si`` back. The
-    widget's key is ``f"{key}.{which}"``; a value outside the widget's range is
-    shown clamped and the setup keeps its own until the widget is moved.
+    widget's key is ``f"{key}.{which}"``. ``min_value`` and ``max_value`` are the range
+    offered for a usual machine; a setup whose value lies outside it (a 1000 kg setup on
+    a 150-400 kg slider, a sprocket from a loaded file) widens the range to its value, so
+    the widget shows what the setup holds, never a clamped value, and never raises
+    Streamlit's out-of-range error.
     """
     which = which or edit_target()
     wkey = f"{key}.{which}"
     value = to_ui(field_value(get(which), path))
     lo, hi = kwargs.get("min_value"), kwargs.get("max_value")
     if lo is not None and hi is not None and isinstance(value, (int, float)):
-        value = type(lo)(min(max(value, lo), hi))
+        value = type(lo)(value)
+        kwargs["min_value"], kwargs["max_value"] = min(lo, value), max(hi, value)
     sync_widget(wkey, which, value)
     return widget(label, key=wkey, on_change=_apply, args=(which, path, wkey, to_si), **kwargs)
 

@@ -58,3 +58,18 @@ def test_apply_to_setup_b():
     assert b.published.rear_rolling_radius == 0.316   # the thesis's Table 5 value stays
     assert b.section_radius == pytest.approx(0.095)
     assert at.session_state["setup_A"].tyres.rear == "180/55 ZR17"
+
+
+def test_invalid_code_cannot_be_applied():
+    # The page keeps showing the last valid tyre; applying it as if typed said "applied" in green.
+    at = app("pages/tyre.py")
+    at.text_input(key="tyre_code").set_value("190/50 ZR17").run()
+    at.text_input(key="tyre_code").set_value("190/50").run()
+    no_exception(at)
+    for which in ("A", "B"):
+        assert at.button(key=f"tyre_apply_{which}").disabled
+    assert at.session_state["setup_B"].tyres.rear == "180/55 ZR17"
+    assert not at.success
+    assert any("no valid size code" in c.value for c in at.caption)
+    at.text_input(key="tyre_code").set_value("190/50 ZR17").run()
+    assert not at.button(key="tyre_apply_B").disabled
