@@ -79,7 +79,7 @@ def test_csv_download(page):
     with pg.expect_download() as dl:
         pg.get_by_text("Download run A (CSV)").click()
     d = dl.value
-    assert d.suggested_filename == "motodyn_acceleration_corrected_ducati-848-thesis.csv"
+    assert d.suggested_filename == "motodyn_acceleration_corrected_A_ducati-848-thesis.csv"
     lines = open(d.path()).read().splitlines()
     assert lines[0].startswith("time_s,speed_kmh,acceleration_ms2") and len(lines) == 3002
 
