@@ -66,9 +66,10 @@ def power_curve_figure(engine: Engine, title: str = "Full-throttle power and tor
         xaxis=dict(title=dict(text="engine speed (rpm)"), range=[0, top / RPM * 1.04]),
         yaxis=dict(title=dict(text="power (CV)"), rangemode="tozero"),
         yaxis2=dict(title=dict(text="torque (N m)"), overlaying="y", side="right", rangemode="tozero",
-                    showgrid=False),
+                    showgrid=False, tickformat=".0f"),
         shapes=[dict(type="line", xref="x", yref="paper", x0=limit / RPM, x1=limit / RPM, y0=0, y1=1,
                      line=dict(color="#7f7f7f", dash="dot"))],
-        annotations=[dict(xref="x", yref="paper", x=limit / RPM, y=1, yanchor="bottom", showarrow=False,
-                          text=f"rev limit {limit / RPM:.0f} rpm", font=dict(size=11, color="#555"))])
+        annotations=[dict(xref="x", yref="paper", x=limit / RPM, y=0.02, xanchor="right", yanchor="bottom",
+                          showarrow=False, text=f"rev limit {limit / RPM:.0f} rpm ",
+                          font=dict(size=11, color="#555"))])
     return {"data": data, "layout": layout}

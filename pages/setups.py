@@ -35,7 +35,8 @@ class Field:
         return shown / self.to_ui
 
     def text(self) -> str:
-        return f"{self.label} [{self.unit}]" if self.unit else self.label
+        text = f"{self.label} [{self.unit}]" if self.unit else self.label
+        return f"{text} (stability model)" if self.note == STABILITY else text
 
 
 DEG = 180.0 / math.pi
@@ -299,11 +300,11 @@ def form(which: str) -> None:
                 peak = max(s.engine.powers)
                 st.caption(f"Peak power {peak / CV:.1f} CV ({peak / 1000:.1f} kW) at "
                            f"{s.engine.speeds[s.engine.powers.index(peak)] / RPM:.0f} rpm.")
+                page.chart(power_curve_figure(s.engine, f"Setup {which}: full-throttle power and torque"),
+                           key=f"set_curve_{which}")
         st.form_submit_button(f"Apply to setup {which}", type="primary", on_click=submit, args=(which,))
     if msg := st.session_state.pop(f"_applied_{which}", None):
         st.success(msg)
-    page.chart(power_curve_figure(s.engine, f"Setup {which}: full-throttle power and torque"),
-               key=f"set_curve_{which}")
 
 
 def derived(s: Setup) -> None:

@@ -110,5 +110,10 @@ def test_screenshots_without_error_or_overflow(browser, path, charts, width):
     assert pg.locator(ERRORS).count() == 0
     # Nothing wider than the window: no horizontal scrolling, no element cut off at the right.
     assert pg.evaluate("document.documentElement.scrollWidth <= window.innerWidth + 1")
-    pg.screenshot(path=str(ARTIFACTS / f"{path}-{width}.png"), full_page=True)
+    # The app scrolls inside its main area, so a full-page screenshot stops at the window: grow the window.
+    tall = pg.evaluate("document.querySelector('[data-testid=\"stMain\"]').scrollHeight")
+    pg.set_viewport_size({"width": width, "height": min(max(tall, 900), 12000)})
+    settle(pg)
+    assert pg.locator(ERRORS).count() == 0
+    pg.screenshot(path=str(ARTIFACTS / f"{path}-{width}.png"))
     ctx.close()

@@ -99,7 +99,7 @@ def test_sections_carry_rider_names_and_units_without_markup():
                   "As published (thesis chapter values, used only by the as-published models)"):
         assert heads.count(title) == 2, title          # once in each setup's tab
     labels = [t.label for t in at.text_input]
-    assert "Steering damper c [N·m·s/rad]" in labels
+    assert "Steering damper c [N·m·s/rad] (stability model)" in labels
     # Markdown eats '*' and '_'-wrapped words, '^' is no unit a rider reads.
     assert not any("*" in lab or "^" in lab for lab in labels)
     help_ = {t.key: t.help for t in at.text_input}
