@@ -291,8 +291,9 @@ def form(which: str) -> None:
                 field(c[1], key, which, "tyres.rear", TEXTS["tyres.rear"], "Such as 180/55 ZR17.")
             if title == "Transmission":
                 field(st, key, which, "transmission.gears", TEXTS["transmission.gears"])
-            cols = st.columns(4)
             for i, fld in enumerate(fields):
+                if i % 4 == 0:      # one row of columns per four fields: a narrow window stacks them in order
+                    cols = st.columns(4)
                 md = metadata(fld.path)
                 helptext = f"Allowed {allowed_text(md, fld)}.{fld.note}"
                 field(cols[i % 4], key, which, fld.path, fld.text(), helptext)
