@@ -5,11 +5,11 @@ import streamlit as st
 import motodyn_ui
 from motodyn_ui import state
 
-if state.init():
+new_session = state.init()
+if new_session:
     # Once per session: the browser keeps the page config across reruns, and each resend costs it a
     # title, favicon and layout update on every slider move.
     st.set_page_config(page_title="motodyn", page_icon=":material/two_wheeler:", layout="wide")
-    state.replace_history()
 
 pages = [
     st.Page("pages/home.py", title="Home", icon=":material/home:", default=True),
@@ -26,6 +26,10 @@ with st.sidebar:
     st.radio("Sliders edit setup", state.WHICH, key=state.kept("edit_target", "A"), horizontal=True)
     st.checkbox("Overlay setup B on A", key=state.kept("compare", False))
     st.caption(f"**A**: {state.get('A').name}  \n**B**: {state.get('B').name}")
+    if new_session:
+        # Last in the sidebar: dropped on the next run, it shifts no other element (Streamlit matches
+        # elements by position, and a shifted chart would be drawn anew).
+        state.replace_history()
 
 page.run()
 state.sync_query_params()

@@ -66,10 +66,12 @@ rr = g2.slider("Rear sprockets", 34, 52, key=state.kept("grid_rear", (36, 48)))
 metric = g3.radio("Score", ["time_0_200", "top_speed"], key=state.kept("grid_metric", "time_0_200"),
                   format_func={"time_0_200": "0-200 km/h time", "top_speed": "top speed"}.get)
 # The grid replaces the sprockets, so setup A enters with the grid's first pair: moving a sprocket
-# slider then finds the grid already scored.
+# slider then finds the grid already scored. The name scores nothing: a setup renamed "(edited)" by
+# a slider finds the same grid.
 base = state.get("A")
-base = dataclasses.replace(base, transmission=dataclasses.replace(base.transmission, front_sprocket=fr[0],
-                                                                  rear_sprocket=rr[0]))
+base = dataclasses.replace(base, name="sprocket grid",
+                           transmission=dataclasses.replace(base.transmission, front_sprocket=fr[0],
+                                                            rear_sprocket=rr[0]))
 grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
     base, tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options), "Cannot score this grid")
 if grid is None:

@@ -95,7 +95,7 @@ def test_setup_upload_bad_then_good(page, tmp_path):
     good = tmp_path / "good.json"
     d = json.loads(setup_to_json(ducati_848()))
     d["name"] = "Lighter 848"
-    d["vehicle"]["mass"] = 230.0
+    d["published"]["mass"] = 230.0
     good.write_text(json.dumps(d))
     pg.locator('[data-testid="stFileUploaderDropzoneInput"]').last.set_input_files(str(good))
     settle(pg)
@@ -108,7 +108,7 @@ def test_link_reproduces_a_setup(page):
     import dataclasses
     url, pg = page
     s = ducati_848()
-    s = dataclasses.replace(s, name="Linked 848", vehicle=dataclasses.replace(s.vehicle, mass=300.0))
+    s = dataclasses.replace(s, name="Linked 848", published=dataclasses.replace(s.published, mass=300.0))
     pg.goto(f"{url}/?a={encode_setup(s)}")
     pg.wait_for_selector('[data-testid="stApp"]')
     settle(pg)
