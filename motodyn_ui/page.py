@@ -28,6 +28,12 @@ def _through_entry_point() -> None:
     (1.68) serves a URL such as ``/gearing`` the old multipage way, from the ``pages/`` folder,
     without the entry point: no sidebar, no wide layout. ``st.navigation`` clears that
     process-wide flag; clearing it here and rerunning lets the same URL reach app.py.
+
+    ``PagesManager.uses_pages_directory`` is private Streamlit API, kept here and nowhere else:
+    the public way out (a page folder not named ``pages/``, which Streamlit never serves on its
+    own) would move every page file. tests/test_ui_state.py checks that the attribute exists and
+    that a ``pages/`` folder sets it and ``st.navigation`` clears it, so an upgrade that changes
+    it fails there; tests/test_browser.py checks a deep link to a fresh server end to end.
     """
     from streamlit.runtime.pages_manager import PagesManager
 

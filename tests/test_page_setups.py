@@ -183,10 +183,15 @@ def test_a_and_b_downloads_never_share_a_file_name(monkeypatch):
     assert "motodyn_setup_A_ducati-848-thesis.json" in names
     assert "motodyn_setup_B_ducati-848-thesis.json" in names
     names.clear()
-    at = app("pages/gearing.py")
-    at.checkbox(key="compare").check().run() if at.checkbox else None
-    csv = [n for n in names if n and n.startswith("motodyn_gearing_corrected_")]
-    assert csv and all(n.startswith(("motodyn_gearing_corrected_A_", "motodyn_gearing_corrected_B_")) for n in csv)
+    from streamlit.testing.v1 import AppTest
+    from tests.conftest import ROOT
+    at = AppTest.from_file(str(ROOT / "pages" / "gearing.py"), default_timeout=60)
+    at.session_state["compare"] = True           # the sidebar's overlay: both gear tables download
+    at.run()
+    no_exception(at)
+    csv = {n for n in names if n and n.startswith("motodyn_gearing_corrected_")}
+    assert csv == {"motodyn_gearing_corrected_A_ducati-848-thesis.csv",
+                   "motodyn_gearing_corrected_B_ducati-848-thesis.csv"}
 
 
 def test_download_json_round_trips():
