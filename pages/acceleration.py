@@ -23,7 +23,8 @@ controls = st.container()
 # The chart takes the page's width (beside the metrics it had 326 px at 800 px); the metrics follow it.
 right, left = st.container(), st.container()
 variant = v("acc_variant", "corrected")
-gear = v("acc_gear", 1 if variant == "corrected" else 4)
+gear = state.value_in_range("acc_gear", 1 if variant == "corrected" else 4,
+                            1, len(state.get(which).transmission.gears))
 shown = v("acc_options", False)
 
 
@@ -69,7 +70,7 @@ if computed:
             page.chart(plot.named(figures.acceleration_figure(runs), "acceleration-figure-20", names(runs), variant),
                        key="acc_fig20")
         elif view == VIEWS[1]:
-            gear2 = v("acc_gear2", 2)
+            gear2 = state.value_in_range("acc_gear2", 2, 1, len(setups["A"].transmission.gears))
             single = dataclasses.replace(options, shifting=False)
             pair = page.compute_or_last("two_gears", lambda: {
                 f"{'' if lab == 'A' else 'B: '}gear {g}":

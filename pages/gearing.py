@@ -73,10 +73,12 @@ metric = g3.selectbox("Score", list(figures.GRID_METRICS), key=state.kept("grid_
                           figures.GRID_METRICS[m][0], figures.GRID_METRICS[m][1],
                           "lower" if figures.GRID_METRICS[m][4] else "higher"))
 # The grid replaces the sprockets, so setup A enters with the grid's first pair: moving a sprocket
-# slider then finds the grid already scored.
+# slider then finds the grid already scored. The name scores nothing: a setup renamed "(edited)" by
+# a slider finds the same grid.
 base = state.get("A")
-base = dataclasses.replace(base, transmission=dataclasses.replace(base.transmission, front_sprocket=fr[0],
-                                                                  rear_sprocket=rr[0]))
+base = dataclasses.replace(base, name="sprocket grid",
+                           transmission=dataclasses.replace(base.transmission, front_sprocket=fr[0],
+                                                            rear_sprocket=rr[0]))
 grid = page.compute_or_last("sprocket_grid", lambda: cached.grid(
     base, tuple(range(fr[0], fr[1] + 1)), tuple(range(rr[0], rr[1] + 1)), options), "Cannot score this grid")
 if grid is None:
