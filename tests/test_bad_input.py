@@ -120,22 +120,29 @@ def setups_page():
 
 
 @pytest.mark.parametrize("section, key", FORM_FIELDS)
-@pytest.mark.parametrize("value", [0.0, -5.0, 1e9])
+@pytest.mark.parametrize("value", ["0", "-5", "1e9", "", "twelve"])
 def test_form_field_bad_values_keep_the_setup(setups_page, section, key, value):
+    """Every number of the form, typed wrong: refused under its own label with the setup kept, or
+    (where the value is allowed) applied in SI."""
     at = setups_page
     at.session_state["setup_A"] = ducati_848()
     at.session_state["rev_A"] += 1
     at.run()
-    at.number_input(key=f"set_A.{section}.{key}").set_value(int(value) if key.endswith("sprocket") else value)
-    at.button[0].click().run()
+    box = at.text_input(key=f"set_A.{section}.{key}")
+    label = box.label.split(" [")[0].removesuffix(" (stability model)")
+    box.set_value(value)
+    [apply] = [b for b in at.button if b.label == "Apply to setup A"]
+    apply.click().run()
     no_exception(at)
     after = at.session_state["setup_A"]
     errors = [e.value for e in at.error]
     if errors:
-        assert any(key in e for e in errors), errors
+        assert any(label in e for e in errors), (label, errors)
         assert after == ducati_848()
+        assert at.text_input(key=f"set_A.{section}.{key}").value != value or value == ""
     else:
+        assert value not in ("", "twelve")
         # The form shows degrees and rpm where the setup holds rad and rad/s.
         to_si = {"caster": math.radians, "steering_lock": math.radians,
                  "rev_limit": lambda rpm: rpm * 2 * math.pi / 60}.get(key, float)
-        assert getattr(getattr(after, section), key) == pytest.approx(to_si(value))
+        assert getattr(getattr(after, section), key) == pytest.approx(to_si(float(value)))
