@@ -1,0 +1,226 @@
+"""Sharp's 1971 motorcycle ("model 1"), linearised about straight running at constant speed.
+
+Eight states (:data:`STATES`): lateral velocity of the rear contact, yaw rate, roll rate,
+roll, steer rate, steer, and the front and rear tyres' side forces, each lagging its steady
+value by a relaxation length. Input: the rider's steering torque. The equations were derived
+once with Kane's method (``scripts/derive_sharp.py``); their numpy code is
+:mod:`motodyn_core._sharp_generated`. Model, conventions and validation:
+docs/model/motorcycle.md.
+
+Axes (Sharp 1971, Meijaard et al. 2007): x forward, y right, z down. Positive roll leans
+right, positive steer turns the front wheel right, positive yaw rate turns right, positive
+lateral velocity and side forces point right, a positive steering torque turns the
+handlebar right.
+
+References: R. S. Sharp, "The stability and control of motorcycles", J. Mech. Eng. Sci.
+13(5):316-329, 1971; D. J. N. Limebeer and R. S. Sharp, "Bicycles, motorcycles and
+models", IEEE Control Systems Magazine 26(5):34-61, 2006; V. Cossalter, *Motorcycle
+Dynamics*, ch. 6.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import _sharp_generated as _gen
+from .errors import ValidationError
+from .setup import _num, _Params
+
+__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "state_matrices"]
+
+#: State names, in the order of the rows of the state matrix.
+STATES = _gen.STATES
+
+# Sharp 1971 Appendix 3 is in British units; these are exact conversion factors.
+_SLUG = 14.593903        # kg
+_SLUG_FT2 = 1.3558179    # kg m^2
+_FT = 0.3048             # m
+_LB = 4.4482216          # N
+
+
+@dataclass(frozen=True, kw_only=True)
+class SharpParameters(_Params):
+    """Sharp's motorcycle: two frames, two thin wheels, two linear tyres with relaxation (SI).
+
+    Positions are at zero roll and steer, from the rear contact point (x forward) and above
+    the ground. The frames' masses and inertias include their wheels except for the wheels'
+    spin inertias, which are separate (the engine flywheel, geared, is in the rear's).
+    Sources of :data:`SHARP_1971`'s values: Sharp 1971 Appendix 3 (STABILITY.md section 2).
+    """
+
+    _section = "sharp"
+    rear_mass: float = _num("kg", 1.0, 2000.0, "Rear frame mass with rider and rear wheel, M_r")
+    front_mass: float = _num("kg", 0.1, 200.0, "Front frame (steering assembly and front wheel) mass, M_f")
+    rear_roll_inertia: float = _num("kg*m^2", 0.0, 500.0, "Rear frame roll inertia about its mass centre, I_rx",
+                                    lo_open=True)
+    rear_yaw_inertia: float = _num("kg*m^2", 0.0, 500.0, "Rear frame yaw inertia about its mass centre, I_rz",
+                                   lo_open=True)
+    rear_product_inertia: float = _num("kg*m^2", -100.0, 100.0,
+                                       "Rear frame product of inertia C_rxz = integral of x z dm about its "
+                                       "mass centre (x forward, z down)")
+    front_roll_inertia: float = _num("kg*m^2", 0.0, 50.0, "Front frame inertia about an axis through its mass "
+                                     "centre perpendicular to the steering axis (in the plane of symmetry), I_fx")
+    front_yaw_inertia: float = _num("kg*m^2", 0.0, 50.0, "Front frame inertia about an axis through its mass "
+                                    "centre parallel to the steering axis, I_fz", lo_open=True)
+    rear_cg_x: float = _num("m", 0.0, 3.0, "Rear frame mass centre ahead of the rear contact, b", lo_open=True)
+    rear_cg_height: float = _num("m", 0.0, 2.0, "Rear frame mass centre height, h", lo_open=True)
+    front_cg_x: float = _num("m", 0.0, 3.5, "Front frame mass centre ahead of the rear contact", lo_open=True)
+    front_cg_height: float = _num("m", 0.0, 2.0, "Front frame mass centre height", lo_open=True)
+    wheelbase: float = _num("m", 0.5, 3.0, "Wheelbase w (contact to contact)")
+    trail: float = _num("m", -0.3, 0.5, "Mechanical trail t (front contact behind the steering axis's foot)")
+    caster: float = _num("rad", -math.radians(10.0), math.radians(60.0), "Caster angle epsilon (steering "
+                         "axis from the vertical, top backwards)")
+    front_wheel_radius: float = _num("m", 0.1, 1.0, "Front wheel radius R_f")
+    rear_wheel_radius: float = _num("m", 0.1, 1.0, "Rear wheel radius R_r")
+    front_wheel_inertia: float = _num("kg*m^2", 0.0, 10.0, "Front wheel spin inertia i_fy")
+    rear_wheel_inertia: float = _num("kg*m^2", 0.0, 20.0, "Rear wheel spin inertia with the geared engine "
+                                     "flywheel, i_ry")
+    front_cornering_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Front cornering stiffness C_f1",
+                                            lo_open=True)
+    front_camber_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Front camber stiffness C_f2")
+    rear_cornering_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Rear cornering stiffness C_r1",
+                                           lo_open=True)
+    rear_camber_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Rear camber stiffness C_r2")
+    front_relaxation_length: float = _num("m", 0.0, 2.0, "Front tyre relaxation length sigma_f",
+                                          lo_open=True)
+    rear_relaxation_length: float = _num("m", 0.0, 2.0, "Rear tyre relaxation length sigma_r", lo_open=True)
+    steering_damping: float = _num("N*m*s/rad", 0.0, 1000.0, "Steering damper K")
+    gravity: float = _num("m/s^2", 0.0, 30.0, "Gravitational acceleration g", lo_open=True)
+
+    def _check(self) -> None:
+        for name in ("rear_cg_x", "front_cg_x"):
+            x = getattr(self, name)
+            if x >= self.wheelbase + self.trail + 0.5:
+                self._fail(name, x, "m", f"(0, {self.wheelbase + self.trail + 0.5:g}) m",
+                           "the mass centre must lie within the machine")
+
+    @property
+    def front_load(self) -> float:
+        """Static front tyre load, g (M_r b + M_f x_f) / w. [N]"""
+        return self.gravity * (self.rear_mass * self.rear_cg_x
+                               + self.front_mass * self.front_cg_x) / self.wheelbase
+
+
+def _front_centre_from_load(load: float, offset: float) -> tuple[float, float]:
+    """Front frame mass centre from Sharp's static front load Z_f and offset e (British units).
+
+    Sharp's a and f (one transcription only) place the centre nowhere that reproduces
+    Z_f = 226 lb, so the centre is put where the moment balance about the rear contact puts it,
+    e ahead of the steering axis (docs/model/motorcycle.md, "Parameters").
+    """
+    g, w, t, eps = 32.174, 1.414 / _FT, 0.38, 0.4715
+    x = (load * w - 14.9 * g * 1.574) / (2.1 * g)
+    s = (w + t + offset * math.cos(eps) - x) / math.sin(eps)   # along the axis from its foot
+    return x * _FT, (s * math.cos(eps) + offset * math.sin(eps)) * _FT
+
+
+_XF, _HF = _front_centre_from_load(226.0, 0.08)
+
+#: Sharp's standard machine (Sharp 1971, Appendix 3), British units converted to SI. The
+#: wheelbase (not in the appendix's transcription) is Cossalter's and the thesis's 1.414 m.
+SHARP_1971 = SharpParameters(
+    rear_mass=14.9 * _SLUG, front_mass=2.1 * _SLUG,
+    rear_roll_inertia=23.0 * _SLUG_FT2, rear_yaw_inertia=15.54 * _SLUG_FT2,
+    rear_product_inertia=1.28 * _SLUG_FT2,
+    front_roll_inertia=0.91 * _SLUG_FT2, front_yaw_inertia=0.326 * _SLUG_FT2,
+    rear_cg_x=1.574 * _FT, rear_cg_height=2.02 * _FT, front_cg_x=_XF, front_cg_height=_HF,
+    wheelbase=1.414, trail=0.38 * _FT, caster=0.4715,
+    front_wheel_radius=1.0 * _FT, rear_wheel_radius=1.0 * _FT,
+    front_wheel_inertia=0.53 * _SLUG_FT2, rear_wheel_inertia=0.775 * _SLUG_FT2,
+    front_cornering_stiffness=2512.0 * _LB, front_camber_stiffness=211.0 * _LB,
+    rear_cornering_stiffness=3559.0 * _LB, rear_camber_stiffness=298.0 * _LB,
+    front_relaxation_length=0.8 * _FT, rear_relaxation_length=0.8 * _FT,
+    steering_damping=5.0 * _LB * _FT, gravity=9.81,
+)
+
+
+def from_setup(setup) -> SharpParameters:
+    """Sharp's parameters of a motodyn setup (docs/model/motorcycle.md, "Parameters").
+
+    Parameters
+    ----------
+    setup : motodyn_core.setup.Setup
+        The machine; its cornering section is Sharp's data (thesis Table 9).
+
+    Returns
+    -------
+    SharpParameters
+    """
+    c, v = setup.cornering, setup.vehicle
+    se, ce = math.sin(c.caster), math.cos(c.caster)
+    # Front frame centre: on the steering axis at height h_f, e ahead of it (as turning.py).
+    xf = v.wheelbase + c.trail - c.front_cg_height * se / ce + c.front_cg_offset * ce
+    hf = c.front_cg_height + c.front_cg_offset * se
+    return SharpParameters(
+        rear_mass=c.rear_mass, front_mass=c.front_mass,
+        rear_roll_inertia=c.rear_roll_inertia, rear_yaw_inertia=c.rear_yaw_inertia,
+        rear_product_inertia=c.rear_product_inertia,
+        front_roll_inertia=c.front_roll_inertia, front_yaw_inertia=c.front_yaw_inertia,
+        rear_cg_x=c.rear_cg_from_rear, rear_cg_height=c.rear_cg_height,
+        front_cg_x=xf, front_cg_height=hf,
+        wheelbase=v.wheelbase, trail=c.trail, caster=c.caster,
+        front_wheel_radius=c.front_wheel_radius, rear_wheel_radius=c.rear_wheel_radius,
+        front_wheel_inertia=c.front_wheel_inertia, rear_wheel_inertia=c.rear_wheel_inertia,
+        front_cornering_stiffness=c.front_cornering_stiffness,
+        front_camber_stiffness=c.front_camber_stiffness,
+        rear_cornering_stiffness=c.rear_cornering_stiffness,
+        rear_camber_stiffness=c.rear_camber_stiffness,
+        front_relaxation_length=0.244, rear_relaxation_length=0.244,
+        steering_damping=c.steering_damping, gravity=v.gravity,
+    )
+
+
+def _speeds(speed) -> tuple[np.ndarray, bool]:
+    u = np.asarray(speed, dtype=float)
+    scalar = u.ndim == 0
+    u = np.atleast_1d(u)
+    if u.ndim != 1:
+        raise ValidationError(f"speed must be a scalar or a 1-D array, got shape {u.shape}",
+                              field="speed", value=u.shape, unit="m/s", allowed="a scalar or 1-D array")
+    bad = ~np.isfinite(u) | (u <= 0)
+    if bad.any():
+        x = u[np.flatnonzero(bad)[0]]
+        raise ValidationError(
+            f"speed = {x!r} m/s is out of range: allowed (0, inf) m/s, finite (the tyres' "
+            "relaxation lag divides by the speed)", field="speed", value=float(x), unit="m/s",
+            allowed="(0, inf) m/s, finite")
+    return u, scalar
+
+
+def state_matrices(params: SharpParameters, speed) -> tuple[np.ndarray, np.ndarray]:
+    """State-space matrices of Sharp's motorcycle at each speed: dx/dt = A x + B T.
+
+    Parameters
+    ----------
+    params : SharpParameters
+        The machine.
+    speed : float or array_like
+        Forward speed u, 1-D array or scalar, each finite and above 0. [m/s]
+
+    Returns
+    -------
+    A : ndarray, shape (n, 8, 8), or (8, 8) for a scalar speed
+        State matrix; rows and columns in the order of :data:`STATES`. [SI: 1/s, and the
+        ratios of the states' units]
+    B : ndarray, shape (n, 8, 1), or (8, 1) for a scalar speed
+        Input matrix for the steering torque T. [state unit / (s N m)]
+
+    Notes
+    -----
+    E(u) dx/dt = F(u) x + G T from Kane's method (docs/model/motorcycle.md); A = E^-1 F,
+    B = E^-1 G, solved for all speeds at once.
+    """
+    if not isinstance(params, SharpParameters):
+        raise ValidationError(f"params must be SharpParameters, got {type(params).__name__}",
+                              field="params", value=params)
+    u, scalar = _speeds(speed)
+    E, F, G = _gen.descriptor(params, u)
+    AB = np.linalg.solve(E, np.concatenate([F, G], axis=2))
+    A, B = AB[:, :, :8], AB[:, :, 8:]
+    if scalar:
+        return A[0], B[0]
+    return A, B
