@@ -148,12 +148,15 @@ def derive():
 
     qs = [phi, delta]
     us = [v, r, p, dd]
-    zero = {x: 0 for x in [psi, phi, delta, v, r, p, dd, Yf, Yr, T]}
     udots = [x.diff() for x in us]
-    zero_d = {x: 0 for x in udots}
+    # Plain symbols for the time functions (derivatives first: xreplace matches top-down).
+    plain = {x: sm.Symbol(f"_{i}") for i, x in enumerate(udots + [psi, phi, delta, v, r, p, dd, Yf, Yr, T])}
+    zero = {s: 0 for s in plain.values()}
 
     def lin(expr, wrt):
-        return [sm.simplify(sm.diff(expr, x).subs(zero_d).subs(zero)) for x in wrt]
+        """First-order coefficients of expr in the variables wrt, at straight running."""
+        e = expr.xreplace(plain)
+        return [sm.simplify(sm.diff(e, plain[x]).xreplace(zero)) for x in wrt]
 
     # fr + frstar = 0, linear: -d/d(udot) udot = d/dx x + d/dT T, i.e. E x' = F x + G T.
     kdmap = {psi.diff(): r, phi.diff(): p, delta.diff(): dd}
@@ -181,7 +184,7 @@ def derive():
         for x, c in zip(qs + us, lin(drive, qs + us)):
             Fm[row, col[x]] += c
     for ex in dyn:
-        if sm.simplify(sm.diff(ex, psi).subs(zero_d).subs(zero)) != 0:
+        if lin(ex, [psi])[0] != 0:
             raise AssertionError("yaw angle appears in the linear equations")
     for m in (E, Fm, G):
         if m.free_symbols & {Iry_frame, Ify_frame}:
