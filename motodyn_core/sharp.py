@@ -27,10 +27,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _sharp_generated as _gen
+from . import stability as stab
 from .errors import ValidationError
 from .setup import _num, _Params
 
-__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "state_matrices"]
+__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "state_matrices", "RULES", "modes",
+           "CriticalSpeeds", "critical_speeds", "SteerResponse", "steer_torque_response"]
 
 #: State names, in the order of the rows of the state matrix.
 STATES = _gen.STATES
@@ -144,32 +146,38 @@ def from_setup(setup) -> SharpParameters:
     Parameters
     ----------
     setup : motodyn_core.setup.Setup
-        The machine; its cornering section is Sharp's data (thesis Table 9).
+        The machine: ``chassis`` holds Sharp's bodies and tyres (thesis Table 9 is Sharp's
+        standard machine), ``vehicle`` the wheelbase and gravity, ``tyres`` the size codes
+        that give the wheel radii.
 
     Returns
     -------
     SharpParameters
+        The front frame's centre is :func:`motodyn_core.machine.front_frame_centre` at zero
+        steer (on the steering axis at height h_f, e ahead of it); the wheel radii are
+        :func:`motodyn_core.machine.mass_properties`'s (tyre codes).
     """
-    c, v = setup.cornering, setup.vehicle
-    se, ce = math.sin(c.caster), math.cos(c.caster)
-    # Front frame centre: on the steering axis at height h_f, e ahead of it (as turning.py).
-    xf = v.wheelbase + c.trail - c.front_cg_height * se / ce + c.front_cg_offset * ce
-    hf = c.front_cg_height + c.front_cg_offset * se
+    from .machine import front_frame_centre, mass_properties
+
+    c, v = setup.chassis, setup.vehicle
+    mp = mass_properties(setup)
+    xf, _, zf = front_frame_centre(c, v.wheelbase, 0.0)
     return SharpParameters(
         rear_mass=c.rear_mass, front_mass=c.front_mass,
         rear_roll_inertia=c.rear_roll_inertia, rear_yaw_inertia=c.rear_yaw_inertia,
         rear_product_inertia=c.rear_product_inertia,
         front_roll_inertia=c.front_roll_inertia, front_yaw_inertia=c.front_yaw_inertia,
         rear_cg_x=c.rear_cg_from_rear, rear_cg_height=c.rear_cg_height,
-        front_cg_x=xf, front_cg_height=hf,
+        front_cg_x=xf, front_cg_height=zf,
         wheelbase=v.wheelbase, trail=c.trail, caster=c.caster,
-        front_wheel_radius=c.front_wheel_radius, rear_wheel_radius=c.rear_wheel_radius,
+        front_wheel_radius=mp.front_wheel_radius, rear_wheel_radius=mp.rear_wheel_radius,
         front_wheel_inertia=c.front_wheel_inertia, rear_wheel_inertia=c.rear_wheel_inertia,
         front_cornering_stiffness=c.front_cornering_stiffness,
         front_camber_stiffness=c.front_camber_stiffness,
         rear_cornering_stiffness=c.rear_cornering_stiffness,
         rear_camber_stiffness=c.rear_camber_stiffness,
-        front_relaxation_length=0.244, rear_relaxation_length=0.244,
+        front_relaxation_length=c.front_relaxation_length,
+        rear_relaxation_length=c.rear_relaxation_length,
         steering_damping=c.steering_damping, gravity=v.gravity,
     )
 
@@ -211,16 +219,195 @@ def state_matrices(params: SharpParameters, speed) -> tuple[np.ndarray, np.ndarr
 
     Notes
     -----
-    E(u) dx/dt = F(u) x + G T from Kane's method (docs/model/motorcycle.md); A = E^-1 F,
-    B = E^-1 G, solved for all speeds at once.
+    E dx/dt = F(u) x + G T from Kane's method (docs/model/motorcycle.md); E and G do not
+    depend on the speed, so A = E^-1 F(u) and B = E^-1 G take one 8x8 inverse for all speeds.
     """
     if not isinstance(params, SharpParameters):
         raise ValidationError(f"params must be SharpParameters, got {type(params).__name__}",
                               field="params", value=params)
     u, scalar = _speeds(speed)
     E, F, G = _gen.descriptor(params, u)
-    AB = np.linalg.solve(E, np.concatenate([F, G], axis=2))
-    A, B = AB[:, :, :8], AB[:, :, 8:]
+    e_inv = np.linalg.inv(E)
+    A = np.matmul(e_inv, F)
+    B = np.broadcast_to(e_inv @ G, (u.size, 8, 1)).copy()
     if scalar:
         return A[0], B[0]
     return A, B
+
+
+# ------------------------------------------------------------------------------------ modes
+
+#: Mode rules (docs/model/motorcycle.md, "Modes"): wobble is the steer-dominated oscillation
+#: of 4-20 Hz; weave the slowest oscillation below 5 Hz (its two real parents where it has none);
+#: capsize the slowest real root. What is left is "other 1", "other 2", ... by modulus: the
+#: fast real steer root, and the tyres' lateral mode (about 6.6 Hz at low speed, two real
+#: roots above about 18 m/s for Sharp's machine).
+RULES = stab.ModeRules(
+    coordinates=(stab.Coordinate(name="roll", index=3),
+                 stab.Coordinate(name="steer", index=5),
+                 stab.Coordinate(name="yaw", index=1, rate=True),
+                 stab.Coordinate(name="lateral", index=0, rate=True, scale=1.4, unit="m")),
+    rules=(stab.ModeRule(name="wobble", oscillatory=True, band_hz=(4.0, 20.0), dominant=("steer",),
+                         prefer="steer"),
+           stab.ModeRule(name="weave", oscillatory=True, band_hz=(0.0, 5.0), prefer="slowest",
+                         real_pair="least stable"),
+           stab.ModeRule(name="capsize", oscillatory=False, prefer="slowest")))
+
+
+def modes(params: SharpParameters, speeds) -> stab.Modes:
+    """Eigenvalues, eigenvectors and labelled modes at every speed, in one vectorized call.
+
+    Parameters
+    ----------
+    params : SharpParameters
+        The machine.
+    speeds : array_like, shape (n,)
+        Forward speeds, each finite and above 0. [m/s]
+
+    Returns
+    -------
+    stability.Modes
+        Labels "wobble", "weave", "capsize" and "other i" (:data:`RULES`).
+    """
+    u, _ = _speeds(speeds)
+    return stab.compute_modes(u, state_matrices(params, u)[0], RULES)
+
+
+@dataclass(frozen=True)
+class CriticalSpeeds:
+    """Critical speeds of the motorcycle in the searched range; None where none.
+
+    Attributes
+    ----------
+    weave : float or None
+        Lowest speed where the weave becomes stable. [m/s]
+    capsize : float or None
+        Lowest speed where the capsize root becomes unstable. [m/s]
+    wobble : float or None
+        Lowest speed where the wobble becomes unstable. [m/s]
+    """
+
+    weave: float | None
+    capsize: float | None
+    wobble: float | None
+
+
+def critical_speeds(params: SharpParameters, speed_min: float = 0.5, speed_max: float = 100.0, *,
+                    grid: int = 400) -> CriticalSpeeds:
+    """Weave, capsize and wobble speeds in [speed_min, speed_max] by bracketing and Brent's method.
+
+    Parameters
+    ----------
+    params : SharpParameters
+        The machine.
+    speed_min, speed_max : float
+        The speed range searched, 0 < speed_min < speed_max <= 1000. [m/s]
+    grid : int
+        Bracketing intervals (10 to 1e5).
+
+    Returns
+    -------
+    CriticalSpeeds
+    """
+    if isinstance(grid, bool) or not isinstance(grid, (int, np.integer)) or not 10 <= grid <= 10**5:
+        raise ValidationError(f"grid = {grid!r} is out of range: allowed 10 to 1e5 intervals",
+                              field="grid", value=grid, allowed="integer in [10, 1e5]")
+    lo, _ = _speeds(speed_min)
+    hi, _ = _speeds(speed_max)
+    if not lo[0] < hi[0] <= 1000.0:
+        raise ValidationError(f"speed_max = {hi[0]!r} m/s is out of range: allowed "
+                              f"({lo[0]:g}, 1000] m/s", field="speed_max", value=float(hi[0]),
+                              unit="m/s", allowed=f"({lo[0]:g}, 1000] m/s")
+    speeds = np.linspace(lo[0], hi[0], grid + 1)
+
+    def a_of(u):
+        return state_matrices(params, u)[0]
+
+    return CriticalSpeeds(
+        weave=stab.critical_speed(a_of, RULES, "weave", speeds, becomes="stable", xtol=1e-10),
+        capsize=stab.critical_speed(a_of, RULES, "capsize", speeds, becomes="unstable", xtol=1e-10),
+        wobble=stab.critical_speed(a_of, RULES, "wobble", speeds, becomes="unstable", xtol=1e-10))
+
+
+# -------------------------------------------------------------------------------- response
+
+@dataclass(frozen=True)
+class SteerResponse:
+    """Response of the motorcycle to a steering-torque history at constant speed.
+
+    Attributes
+    ----------
+    speed : float
+        [m/s]
+    time : ndarray, shape (N,)
+        [s]
+    steer_torque : ndarray, shape (N,)
+        T, held from each sample to the next; positive turns the handlebar right. [N m]
+    states : ndarray, shape (N, 8)
+        The model's states in the order of :data:`STATES`. [SI]
+    roll, steer : ndarray, shape (N,)
+        phi, delta (positive right). [rad]
+    yaw : ndarray, shape (N,)
+        Heading psi of the rear frame (positive right). [rad]
+    yaw_rate : ndarray, shape (N,)
+        [rad/s]
+    lateral_velocity : ndarray, shape (N,)
+        Of the rear contact, along the rear frame's y axis. [m/s]
+    x, y : ndarray, shape (N,)
+        Rear contact point on the road: x = u t forward, y' = u psi + v to the right (linear). [m]
+    """
+
+    speed: float
+    time: np.ndarray
+    steer_torque: np.ndarray
+    states: np.ndarray
+    roll: np.ndarray
+    steer: np.ndarray
+    yaw: np.ndarray
+    yaw_rate: np.ndarray
+    lateral_velocity: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+
+
+def steer_torque_response(params: SharpParameters, speed: float, steer_torque, time) -> SteerResponse:
+    """Exact linear response to a steering torque held constant between samples, from straight running.
+
+    Parameters
+    ----------
+    params : SharpParameters
+        The machine.
+    speed : float
+        Forward speed, above 0. [m/s]
+    steer_torque : array_like, shape (N,)
+        T at each sample (build with :func:`motodyn_core.stability.pulse`, ``step``,
+        ``doublet``). [N m]
+    time : array_like, shape (N,)
+        Uniform sample times. [s]
+
+    Returns
+    -------
+    SteerResponse
+
+    Notes
+    -----
+    The eight states are extended with the heading psi' = r and the lateral position of the
+    rear contact y' = u psi + v, and integrated exactly (zero-order hold) by
+    :func:`motodyn_core.stability.response`.
+    """
+    u, scalar = _speeds(speed)
+    if not scalar:
+        raise ValidationError("speed must be a single number for a time response", field="speed",
+                              value=np.shape(speed), unit="m/s", allowed="a scalar in (0, inf) m/s")
+    us = float(u[0])
+    a8, b8 = state_matrices(params, us)
+    a = np.zeros((10, 10))
+    a[:8, :8] = a8
+    a[8, 1] = 1.0
+    a[9, 0], a[9, 8] = 1.0, us
+    b = np.zeros((10, 1))
+    b[:8] = b8
+    r = stab.response(a, b, steer_torque, time)
+    x = r.states
+    return SteerResponse(us, r.time, r.inputs[:, 0], x[:, :8], x[:, 3], x[:, 5], x[:, 8], x[:, 1],
+                         x[:, 0], us * r.time, x[:, 9])

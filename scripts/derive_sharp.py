@@ -16,7 +16,7 @@ points perpendicular to each wheel's ground line and obey
 (sigma / u) dY/dt + Y = C_alpha alpha + C_gamma gamma. Pitch is not a degree of freedom:
 the static normal loads act at the contact points, which is exact to first order
 (the pitch angle is second order in roll and steer). The equations are linearised about
-straight running at speed u; the result is E(u) dx/dt = F(u) x + G T with
+straight running at speed u; the result is E dx/dt = F(u) x + G T with
 x = [v, r, p, phi, steer rate, delta, Y_f, Y_r] and T the rider's steering torque.
 """
 
@@ -178,11 +178,12 @@ def derive():
     # Tyres: (sigma/u) Y' + Y = C_alpha alpha + C_gamma gamma.
     for row, sigma, c1, c2, al, ga, Y in ((6, P["front_relaxation_length"], Cf1, Cf2, alpha_f, gamma_f, Yf),
                                           (7, P["rear_relaxation_length"], Cr1, Cr2, alpha_r, gamma_r, Yr)):
-        E[row, row] = sigma / u0
-        Fm[row, row] = -1
+        # Written as Y' = (u / sigma) (C_alpha alpha + C_gamma gamma - Y), so that E is free of u.
+        E[row, row] = 1
+        Fm[row, row] = -u0 / sigma
         drive = c1 * al + c2 * ga
         for x, c in zip(qs + us, lin(drive, qs + us)):
-            Fm[row, col[x]] += c
+            Fm[row, col[x]] += sm.expand(c * u0 / sigma)
     for ex in dyn:
         if lin(ex, [psi])[0] != 0:
             raise AssertionError("yaw angle appears in the linear equations")
@@ -206,9 +207,10 @@ PARAMETERS = {parameters!r}
 
 
 def descriptor(params, speed):
-    """E (n, 8, 8), F (n, 8, 8) and G (n, 8, 1) at the speeds ``speed`` (1-D array, [m/s]).
+    """E (8, 8), F (n, 8, 8) and G (8, 1) at the speeds ``speed`` (1-D array, [m/s]).
 
-    ``params`` has an attribute per name in PARAMETERS (SI units).
+    ``params`` has an attribute per name in PARAMETERS (SI units). E and G do not depend on
+    the speed.
     """
     u = np.asarray(speed, dtype=float)
     n = u.shape[0]
@@ -217,6 +219,9 @@ def descriptor(params, speed):
 
 def generate(E, Fm, G, syms) -> str:
     """The text of motodyn_core/_sharp_generated.py."""
+    u0 = syms["speed"]
+    if any(u0 in m.free_symbols for m in (E, G)):
+        raise AssertionError("E or G depends on the speed")
     entries = []
     for name, m in (("E", E), ("F", Fm), ("G", G)):
         for i in range(m.rows):
@@ -233,9 +238,10 @@ def generate(E, Fm, G, syms) -> str:
             lines.append(f"    {name} = float(params.{name})\n")
     for s, e in subs:
         lines.append(f"    {s} = {printer.doprint(e)}\n")
-    lines.append("    E = np.zeros((n, 8, 8))\n    F = np.zeros((n, 8, 8))\n    G = np.zeros((n, 8, 1))\n")
+    lines.append("    E = np.zeros((8, 8))\n    F = np.zeros((n, 8, 8))\n    G = np.zeros((8, 1))\n")
     for (name, i, j, _), e in zip(entries, reduced):
-        lines.append(f"    {name}[:, {i}, {j}] = {printer.doprint(e)}\n")
+        index = f"[:, {i}, {j}]" if name == "F" else f"[{i}, {j}]"
+        lines.append(f"    {name}{index} = {printer.doprint(e)}\n")
     lines.append("    return E, F, G\n")
     text = "".join(lines).replace("numpy.", "np.")
     return text
