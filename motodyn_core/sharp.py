@@ -31,7 +31,8 @@ from . import stability as stab
 from .errors import ValidationError
 from .setup import _num, _Params
 
-__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "state_matrices", "RULES", "modes",
+__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "to_benchmark", "state_matrices",
+           "RULES", "modes",
            "CriticalSpeeds", "critical_speeds", "SteerResponse", "steer_torque_response"]
 
 #: State names, in the order of the rows of the state matrix.
@@ -180,6 +181,43 @@ def from_setup(setup) -> SharpParameters:
         rear_relaxation_length=c.rear_relaxation_length,
         steering_damping=c.steering_damping, gravity=v.gravity,
     )
+
+
+def to_benchmark(params: SharpParameters):
+    """The Whipple-Carvallo bicycle of the same machine: Sharp's with laterally rigid tyres.
+
+    Parameters
+    ----------
+    params : SharpParameters
+        The machine.
+
+    Returns
+    -------
+    motodyn_core.whipple.BenchmarkParameters
+        Massless thin wheels with Sharp's spin inertias i and diametral inertias i/2 (an
+        axisymmetric thin disc), taken out of the frames' roll and yaw inertias, which
+        include them in Sharp's data; the front frame (fork, handlebar, front wheel's mass)
+        becomes the benchmark's H, its inertias I_fx, I_fz turned by the caster into the
+        rear frame's axes. Pitch inertias, which no linear equation holds, are set to the
+        larger of the other two. The product of inertia changes sign (Sharp's is the
+        integral of x z dm, the benchmark's the tensor entry).
+    """
+    from .whipple import BenchmarkParameters
+
+    p = params
+    se, ce = math.sin(p.caster), math.cos(p.caster)
+    ir, jf = p.rear_wheel_inertia / 2.0, p.front_wheel_inertia / 2.0
+    bxx, bzz = p.rear_roll_inertia - ir, p.rear_yaw_inertia - ir
+    fx, fz = p.front_roll_inertia - jf, p.front_yaw_inertia - jf
+    return BenchmarkParameters(
+        w=p.wheelbase, c=p.trail, lam=p.caster, g=p.gravity,
+        rR=p.rear_wheel_radius, mR=0.0, IRxx=ir, IRyy=p.rear_wheel_inertia,
+        xB=p.rear_cg_x, zB=-p.rear_cg_height, mB=p.rear_mass,
+        IBxx=bxx, IByy=max(bxx, bzz), IBzz=bzz, IBxz=-p.rear_product_inertia,
+        xH=p.front_cg_x, zH=-p.front_cg_height, mH=p.front_mass,
+        IHxx=fx * ce ** 2 + fz * se ** 2, IHyy=max(fx, fz), IHzz=fx * se ** 2 + fz * ce ** 2,
+        IHxz=(fz - fx) * se * ce,
+        rF=p.front_wheel_radius, mF=0.0, IFxx=jf, IFyy=p.front_wheel_inertia)
 
 
 def _speeds(speed) -> tuple[np.ndarray, bool]:

@@ -9,12 +9,15 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 import hypothesis.strategies as hst
-from scipy.linalg import expm
 from scipy.optimize import brentq
 
 from motodyn_core import ducati_848
+from motodyn_core import stability as stab
+from motodyn_core import whipple
 from motodyn_core.errors import ValidationError
-from motodyn_core.sharp import SHARP_1971, STATES, SharpParameters, from_setup, state_matrices
+from motodyn_core.sharp import (SHARP_1971, STATES, critical_speeds, from_setup, modes, state_matrices,
+                                steer_torque_response, to_benchmark)
+from motodyn_core.turning import turn_corrected
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 LB, FT = 4.4482216, 0.3048
@@ -25,25 +28,21 @@ def eigenvalues(params, speeds):
     return np.linalg.eigvals(A)
 
 
-# Mode pickers for Sharp's machine in 1-70 m/s (checked against the eigenvectors in the
-# docs): wobble is the oscillation nearest 53 rad/s, weave the slowest oscillation, capsize
-# the real root nearest zero.
+def mode(params, name, u):
+    """The labelled mode's eigenvalue at one speed (motodyn_core.sharp.RULES)."""
+    return complex(modes(params, [u]).mode(name, real_pair=True).eigenvalue[0])
+
+
 def wobble(params, u):
-    ev = eigenvalues(params, u)[0]
-    ev = ev[ev.imag > 1e-6]
-    return ev[np.argmin(np.abs(ev.imag - 53.0))]
+    return mode(params, "wobble", u)
 
 
 def weave(params, u):
-    ev = eigenvalues(params, u)[0]
-    ev = ev[ev.imag > 1e-6]
-    return ev[np.argmin(ev.imag)]
+    return mode(params, "weave", u)
 
 
 def capsize(params, u):
-    ev = eigenvalues(params, u)[0]
-    ev = ev[np.abs(ev.imag) < 1e-9]
-    return ev[np.argmin(np.abs(ev.real))].real
+    return mode(params, "capsize", u).real
 
 
 # ---------------------------------------------------------------- the machine's data
@@ -113,23 +112,20 @@ def test_roll_column_of_the_mechanics_is_gravity_only():
 
 @pytest.fixture(scope="module")
 def critical():
-    p = SHARP_1971
-    return dict(weave=brentq(lambda u: weave(p, u).real, 3.0, 8.0),
-                capsize=brentq(lambda u: capsize(p, u), 8.0, 14.0),
-                wobble=brentq(lambda u: wobble(p, u).real, 30.0, 70.0))
+    return critical_speeds(SHARP_1971, 0.5, 80.0)
 
 
 def test_weave_unstable_at_walking_pace_and_stable_from_about_6_ms(critical):
     assert weave(SHARP_1971, 1.5).real > 1.0
     # Sharp: stable from about 6 m/s; MotorcycleLib's rigid-wheel model: 6.1 m/s. Tyre
     # compliance and relaxation shift it by a few tenths; +-0.6 m/s holds both.
-    assert critical["weave"] == pytest.approx(6.0, abs=0.6)
+    assert critical.weave == pytest.approx(6.0, abs=0.6)
     assert all(weave(SHARP_1971, u).real < 0 for u in (8, 20, 40, 60))
 
 
 def test_capsize_mildly_divergent_from_about_10_ms(critical):
     # Sharp: about 10 m/s; MotorcycleLib: 10.3 m/s.
-    assert critical["capsize"] == pytest.approx(10.2, abs=0.5)
+    assert critical.capsize == pytest.approx(10.2, abs=0.5)
     for u in (15, 30, 50):
         assert 0 < capsize(SHARP_1971, u) < 0.2        # mild: time to double above 3 s
 
@@ -141,7 +137,7 @@ def test_wobble_near_55_rads_losing_damping_unstable_near_50_ms(critical):
     assert np.all(np.diff(decay) > 0)                  # loses damping as speed rises
     # Sharp: unstable "somewhere above 50 m/s"; the crossing is shallow (real part
     # +0.1/s per m/s), so +-5 m/s.
-    assert critical["wobble"] == pytest.approx(50.0, abs=5.0)
+    assert critical.wobble == pytest.approx(50.0, abs=5.0)
 
 
 def test_steering_damper_moves_wobble_speed_up():
@@ -149,27 +145,108 @@ def test_steering_damper_moves_wobble_speed_up():
     assert wobble(stiff, 50.0).real < wobble(SHARP_1971, 50.0).real - 1.0
 
 
+# ---------------------------------------------------------------- rigid-tyre limit: Whipple
+
+def rigid(params, k):
+    """Tyres k times stiffer laterally, relaxation k times shorter, no camber thrust, no damper."""
+    return dataclasses.replace(
+        params, front_cornering_stiffness=params.front_cornering_stiffness * k,
+        rear_cornering_stiffness=params.rear_cornering_stiffness * k,
+        front_camber_stiffness=0.0, rear_camber_stiffness=0.0,
+        front_relaxation_length=params.front_relaxation_length / k,
+        rear_relaxation_length=params.rear_relaxation_length / k, steering_damping=0.0)
+
+
+@pytest.fixture(scope="module")
+def bicycle_of_sharp():
+    return to_benchmark(SHARP_1971)
+
+
+def test_rigid_tyres_give_the_whipple_critical_speeds(bicycle_of_sharp):
+    w = whipple.critical_speeds(bicycle_of_sharp, 20.0)
+    # The Whipple model of Sharp's machine: weave 5.4325, capsize 10.3129 m/s.
+    assert w.weave == pytest.approx(5.4325, abs=1e-4)
+    assert w.capsize == pytest.approx(10.3129, abs=1e-4)
+    gaps = []
+    for k in (10.0, 1e4):
+        m = critical_speeds(rigid(SHARP_1971, k), 0.5, 30.0)
+        gaps.append(max(abs(m.weave - w.weave), abs(m.capsize - w.capsize)))
+    # The gap closes as 1/k (tyre compliance): 7e-4 m/s at k = 10, below 1e-5 at k = 1e4.
+    assert gaps[0] < 2e-3 and gaps[1] < 1e-5 and gaps[1] < gaps[0] / 100
+
+
+def test_rigid_tyres_give_the_whipple_eigenvalues(bicycle_of_sharp):
+    speeds = [3.0, 8.0, 15.0]
+    b = whipple.modes(bicycle_of_sharp, speeds)
+    m = modes(rigid(SHARP_1971, 1e4), speeds)
+    for name in ("weave", "capsize"):
+        np.testing.assert_allclose(m.mode(name, real_pair=True).eigenvalue,
+                                   b.mode(name, real_pair=True).eigenvalue, rtol=1e-4, atol=1e-4)
+    # The bicycle's castering root is the motorcycle's fast real steer root.
+    np.testing.assert_allclose(m.mode("other 1").eigenvalue, b.mode("castering").eigenvalue,
+                               rtol=1e-3)
+
+
+def test_real_tyres_and_damper_move_the_critical_speeds(critical, bicycle_of_sharp):
+    # The gap to Whipple that remains with Sharp's tyres and damper (docs/model/motorcycle.md):
+    # the damper raises the weave speed by about 0.45 m/s, the camber thrust lowers the
+    # capsize speed by about 0.23 m/s.
+    w = whipple.critical_speeds(bicycle_of_sharp, 20.0)
+    assert critical.weave - w.weave == pytest.approx(0.355, abs=0.02)
+    assert critical.capsize - w.capsize == pytest.approx(-0.232, abs=0.02)
+
+
+# ---------------------------------------------------------------- steady turning
+
+def steady(setup, roll, speed):
+    """(steer [rad], radius [m], torque [N m]): turn_corrected at (roll, speed), and the linear model."""
+    d = brentq(lambda x: float(turn_corrected(setup, roll, x).speed) - speed, 1e-5, math.radians(20))
+    c = turn_corrected(setup, roll, d)
+    A, B = state_matrices(from_setup(setup), speed)
+    x = -np.linalg.solve(A, B)[:, 0]                    # states per N m of steady torque
+    torque = roll / x[3]
+    return (d, float(c.radius), float(c.torque)), (x[5] * torque, speed / (x[1] * torque), torque)
+
+
+def _variant(front_mass=None, drag=False):
+    s = ducati_848()
+    if front_mass is not None:
+        s = dataclasses.replace(s, chassis=dataclasses.replace(s.chassis, front_mass=front_mass))
+    if not drag:
+        s = dataclasses.replace(s, vehicle=dataclasses.replace(s.vehicle, drag_area=0.05, air_density=0.5))
+    return s
+
+
+@pytest.mark.parametrize("speed", [12.0, 15.0])
+def test_steady_turn_agrees_with_turn_corrected_on_the_shared_physics(speed):
+    # The linear model has no drag, and turn_corrected balances the rear frame's mass only
+    # (docs/model/motorcycle.md, "Steady turning"): with the front frame at 1 kg and the
+    # least drag a setup allows, the two models describe the same machine.
+    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(_variant(front_mass=1.0), math.radians(1.5), speed)
+    assert d_lin == pytest.approx(d, rel=0.05)
+    assert r_lin == pytest.approx(radius, rel=0.01)
+    # The torque is the small difference of moments near 2 N m (the front load's and the
+    # front side force's about the steering axis); the 1-kg front frame that turn_corrected
+    # leaves out of its front load moves those by 0.03 N m, hence 5 % or 0.01 N m.
+    assert t_lin == pytest.approx(torque, rel=0.05, abs=0.01)
+
+
+def test_steady_turn_of_the_full_machine_radius_agrees_steer_and_torque_do_not():
+    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(ducati_848(), math.radians(1.5), 15.0)
+    assert r_lin == pytest.approx(radius, rel=0.02)
+    # The front frame's 30.7 kg that turn_corrected leaves out of its balance carry 14 % of
+    # the centripetal force: the linear model's steer angle is 1.8 times turn_corrected's and
+    # its torque 0.6 times (numbers in docs/model/motorcycle.md).
+    assert 1.5 < d_lin / d < 2.1
+    assert 0.4 < t_lin / torque < 0.8
+
+
 # ---------------------------------------------------------------- countersteering
 
-def simulate(params, u, torque, duration, t_end=3.0, dt=1e-3):
-    """States plus heading and lateral position under a torque pulse (exact ZOH)."""
-    A, B = state_matrices(params, u)
-    Aa = np.zeros((11, 11))
-    Aa[:8, :8], Aa[:8, 10] = A, B[:, 0]
-    Aa[8, 1] = 1.0                                   # heading' = yaw rate
-    Aa[9, 0], Aa[9, 8] = 1.0, u                      # lateral' = v + u heading
-    step = expm(Aa * dt)
-    n = int(round(t_end / dt))
-    x = np.zeros((n + 1, 11))
-    for k in range(n):
-        x[k, 10] = torque if k * dt < duration else 0.0
-        x[k + 1] = step @ x[k]
-    return np.arange(n + 1) * dt, x
-
-
 def test_countersteering_left_torque_turns_right():
-    t, x = simulate(SHARP_1971, 20.0, -10.0, 0.2)
-    steer, roll, yaw_rate, lateral = x[:, 5], x[:, 3], x[:, 1], x[:, 9]
+    t = stab.time_grid(3.0, 1e-3)
+    r = steer_torque_response(SHARP_1971, 20.0, stab.pulse(t, -10.0, 0.2), t)
+    steer, roll, yaw_rate, lateral = r.steer, r.roll, r.yaw_rate, r.y
     early = t <= 0.1
     assert steer[early].min() < -math.radians(0.5)   # the front wheel first turns left...
     assert steer[early].max() <= 0
