@@ -10,8 +10,8 @@ recognised; everything here is vectorized over speed (one LAPACK call per matrix
 Mode labelling is by physics, not by sort order or nearest-neighbour tracking (tracking fails
 at double roots and at 0 + 0i; BicycleParameters PR 117). At every speed, independently:
 
-1. eigenvalues are sorted by (real, imaginary) part; a conjugate pair is the two members of an
-   exactly conjugate pair (LAPACK returns real matrices' pairs exactly conjugate);
+1. eigenvalues are sorted by real part, |imaginary part| and its sign, so that the two members
+   of a conjugate pair (exactly conjugate: LAPACK returns real matrices' pairs so) are adjacent;
 2. each :class:`ModeRule`, in the order given, claims the best unclaimed candidate: a conjugate
    pair (``oscillatory=True``) whose damped frequency lies in ``band_hz``, or one real root,
    whose eigenvector's largest coordinate is in ``dominant`` (if given), best by ``prefer``;
@@ -43,6 +43,7 @@ from .errors import ValidationError
 
 __all__ = ["Coordinate", "ModeRule", "ModeRules", "Modes", "ModeTrack", "ModeShape", "Crossing",
            "Response", "PREFERENCES", "eigen", "compute_modes", "mode_shape",
+           "shape_from_amplitudes",
            "critical_speeds_of", "critical_speed", "response", "time_grid", "step", "pulse",
            "doublet"]
 
@@ -234,27 +235,29 @@ def eigen(state_matrices) -> tuple[np.ndarray, np.ndarray]:
     Returns
     -------
     eigenvalues : ndarray of complex, shape (n, k)
-        Sorted by real part, then imaginary part: a conjugate pair is adjacent, negative
-        imaginary part first. [1/s]
+        Sorted by real part, then |imaginary part|, then its sign: the two members of a
+        conjugate pair are adjacent, negative imaginary part first. [1/s]
     eigenvectors : ndarray of complex, shape (n, k, k)
         ``eigenvectors[i, :, j]`` belongs to ``eigenvalues[i, j]``; unit 2-norm.
     """
     a = _state_stack(state_matrices)
     w, v = np.linalg.eig(a)
     w = w.astype(complex, copy=False)
-    order = np.argsort(w, axis=1)  # complex sort is lexicographic (real, imag)
+    order = np.lexsort((w.imag, np.abs(w.imag), w.real), axis=-1)
     w = np.take_along_axis(w, order, axis=1)
     v = np.take_along_axis(v.astype(complex, copy=False), order[:, None, :], axis=2)
     return w, v
 
 
 def _partners(w: np.ndarray) -> np.ndarray:
-    """Index of each eigenvalue's conjugate (itself for a real root), shape (n, k)."""
-    n, k = w.shape
-    d = np.abs(w[:, :, None] - np.conj(w)[:, None, :])
-    d[:, np.arange(k), np.arange(k)] = np.inf
-    partner = np.argmin(d, axis=2)
-    return np.where(w.imag == 0.0, np.arange(k)[None, :], partner)
+    """Index of each eigenvalue's conjugate (itself for a real root), shape (n, k).
+
+    LAPACK returns a real matrix's complex eigenvalues as exactly conjugate pairs, and the
+    sort of :func:`eigen` puts the two members side by side, negative imaginary part first.
+    """
+    k = w.shape[1]
+    j = np.arange(k)[None, :]
+    return np.where(w.imag < 0, j + 1, np.where(w.imag > 0, j - 1, j))
 
 
 def _coordinate_amplitudes(w, v, coords) -> np.ndarray:
@@ -296,54 +299,50 @@ def _label_modes(w, v, rules: ModeRules) -> np.ndarray:
     largest = np.argmax(amp, axis=2)
     partner = _partners(w)
     rows = np.arange(n)
-    free = np.ones((n, k), bool)
-    width = max([len(r.name) + len(" (real pair)") for r in rules.rules]
-                + [len(rules.other) + 4])
-    labels = np.full((n, k), "", dtype=f"<U{width}")
+    # codes index `table`: the rules' names, their real pairs, then "other 1".."other k"
+    table = [r.name for r in rules.rules] + [f"{r.name} (real pair)" for r in rules.rules] \
+        + [f"{rules.other} {i}" for i in range(1, k + 1)]
+    codes = np.full((n, k), -1, dtype=np.int16)
     freq = np.abs(w.imag) / (2.0 * math.pi)
     is_real = w.imag == 0.0
+    upper = w.imag > 0.0
+    modulus = np.abs(w)
 
-    def claim(j, has, label):
+    def claim(j, has, code):
         r, j = rows[has], j[has]
-        for jj in (j, partner[r, j]):
-            free[r, jj] = False
-            labels[r, jj] = label
+        codes[r, j] = code
+        codes[r, partner[r, j]] = code
 
-    for rule in rules.rules:
-        ok = free.copy()
+    for i, rule in enumerate(rules.rules):
+        ok = codes < 0
         if rule.dominant:
-            dom = np.array([names.index(d) for d in rule.dominant])
-            ok &= np.isin(largest, dom)
+            ok &= np.isin(largest, [names.index(d) for d in rule.dominant])
         if rule.oscillatory:
             lo, hi = rule.band_hz
-            cand = ok & (w.imag > 0.0) & (freq >= lo) & (freq <= hi)
+            cand = ok & upper & (freq >= lo) & (freq <= hi)
         else:
             cand = ok & is_real
         score = np.where(cand, _score(rule.prefer, w, share, names), -np.inf)
         j = np.argmax(score, axis=1)
         has = cand[rows, j]
-        claim(j, has, rule.name)
-        if rule.real_pair is not None:
-            need = ~has
-            cand2 = ok & is_real & need[:, None]
+        claim(j, has, i)
+        if rule.real_pair is not None and not has.all():
+            cand2 = ok & is_real & ~has[:, None]
             score2 = np.where(cand2, _score(rule.real_pair, w, share, names), -np.inf)
             top = np.argsort(-score2, axis=1, kind="stable")[:, :2]
-            both = need & (np.take_along_axis(cand2, top, axis=1).sum(axis=1) == 2)
-            for col in range(2):
-                claim(top[:, col], both, f"{rule.name} (real pair)")
-    count = np.zeros(n, int)
-    for _ in range(k):
-        cand = free & (w.imag >= 0.0)
-        if not cand.any():
-            break
-        score = np.where(cand, -np.abs(w), -np.inf)
-        j = np.argmax(score, axis=1)
-        has = cand[rows, j]
-        count += has
-        for c in np.unique(count[has]):
-            sel = has & (count == c)
-            claim(j, sel, f"{rules.other} {c}")
-    return labels
+            both = np.take_along_axis(cand2, top, axis=1).all(axis=1)
+            claim(top[:, 0], both, len(rules.rules) + i)
+            claim(top[:, 1], both, len(rules.rules) + i)
+    # the rest, numbered by increasing modulus, a pair counted once
+    rest = (codes < 0) & (w.imag >= 0.0)
+    order = np.argsort(np.where(rest, modulus, np.inf), axis=1, kind="stable")
+    rank = np.empty_like(order)
+    np.put_along_axis(rank, order, np.broadcast_to(np.arange(k), (n, k)), axis=1)
+    r, j = np.nonzero(rest)
+    codes[r, j] = 2 * len(rules.rules) + rank[r, j]
+    codes[r, partner[r, j]] = codes[r, j]
+    width = max(len(x) for x in table)
+    return np.array(table, dtype=f"<U{width}")[codes]
 
 
 # ------------------------------------------------------------------------------------ modes
@@ -612,20 +611,54 @@ def mode_shape(modes: Modes, name: str, *, reference: str | None = None,
     track = modes.mode(name, real_pair=real_pair)
     coords = modes.rules.coordinates
     cnames = [c.name for c in coords]
-    if reference is not None and reference not in cnames:
-        raise ValidationError(f"reference {reference!r} is not a coordinate", field="reference",
-                              value=reference, allowed=", ".join(cnames))
     n = modes.speeds.shape[0]
     rows = np.arange(n)
     col = np.where(track.present, track.column, 0)
     w = modes.eigenvalues[rows, col][:, None]
     vec = modes.eigenvectors[rows, :, col][:, :, None]  # (n, k, 1)
     z = _coordinate_amplitudes(w, vec, coords)[:, 0, :]  # (n, c)
-    scale = np.array([c.scale for c in coords])
+    return shape_from_amplitudes(track, z, tuple(cnames), tuple(c.unit for c in coords),
+                                 np.array([c.scale for c in coords]), reference=reference)
+
+
+def shape_from_amplitudes(track: ModeTrack, amplitudes, coordinates: tuple[str, ...],
+                          units: tuple[str, ...], scales, *,
+                          reference: str | None = None) -> ModeShape:
+    """Normalise a mode's complex coordinate amplitudes into a :class:`ModeShape`.
+
+    For models whose physical coordinates are not all states (the bicycle's yaw and lateral
+    motion follow from its steer by kinematics); :func:`mode_shape` uses it too.
+
+    Parameters
+    ----------
+    track : ModeTrack
+        The mode (its speeds, presence and eigenvalue).
+    amplitudes : array_like of complex, shape (n, c)
+        Complex displacement of each coordinate in the mode at each speed. [coordinate units]
+    coordinates : tuple of str
+        The c coordinate names.
+    units : tuple of str
+        Their units.
+    scales : array_like, shape (c,)
+        Typical amplitudes for choosing the largest coordinate. [coordinate units]
+    reference : str or None
+        Coordinate to normalise by; None: the largest scaled amplitude at each speed.
+
+    Returns
+    -------
+    ModeShape
+    """
+    z = np.asarray(amplitudes, dtype=complex)
+    scale = np.asarray(scales, dtype=float)
+    n = z.shape[0]
+    rows = np.arange(n)
+    if reference is not None and reference not in coordinates:
+        raise ValidationError(f"reference {reference!r} is not a coordinate", field="reference",
+                              value=reference, allowed=", ".join(coordinates))
     if reference is None:
         ref = np.argmax(np.abs(z) / scale, axis=1)
     else:
-        ref = np.full(n, cnames.index(reference))
+        ref = np.full(n, coordinates.index(reference))
     zr = z[rows, ref][:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         rel = np.where(np.abs(zr) > 0, z / np.where(np.abs(zr) > 0, zr, 1.0), np.nan)
@@ -633,9 +666,9 @@ def mode_shape(modes: Modes, name: str, *, reference: str | None = None,
     mag = np.abs(rel)
     ph = np.angle(rel)
     ph = np.where(ph <= -math.pi, ph + 2 * math.pi, ph)
-    refname = np.array(cnames)[ref]
+    refname = np.array(coordinates)[ref]
     _readonly(mag, ph, refname)
-    return ModeShape(name, modes.speeds, tuple(cnames), tuple(c.unit for c in coords), mag, ph,
+    return ModeShape(track.name, track.speeds, tuple(coordinates), tuple(units), mag, ph,
                      refname, track.present, track.eigenvalue)
 
 

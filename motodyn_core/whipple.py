@@ -2,10 +2,10 @@
 
 J. P. Meijaard, J. M. Papadopoulos, A. Ruina and A. L. Schwab, "Linearized dynamics equations
 for the balance and steer of a bicycle: a benchmark and review", Proc. R. Soc. A 463:1955-1982
-(2007), doi:10.1098/rspa.2007.1857. Equation numbers below are the paper's.
+(2007), doi:10.1098/rspa.2007.1857; tables and sections cited below are the paper's.
 
 Four rigid bodies (rear wheel R, rear frame B with rider, front frame H, front wheel F), knife-
-edge wheels rolling without slip, constant forward speed v. Equation (A.1)/(5.3):
+edge wheels rolling without slip, constant forward speed v. The linearised equations of motion:
 
     M q'' + v C1 q' + (g K0 + v^2 K2) q = f,    q = [phi, delta],  f = [T_phi, T_delta]
 
@@ -30,8 +30,8 @@ from .setup import check_number
 
 __all__ = ["BenchmarkParameters", "BENCHMARK", "CanonicalMatrices", "CriticalSpeeds",
            "SteadyTurn", "SteerResponse", "RULES", "canonical_matrices", "state_matrix",
-           "input_matrix", "modes", "critical_speeds", "steady_turn", "steady_turn_at_roll",
-           "steer_torque_response"]
+           "input_matrix", "modes", "mode_shape", "critical_speeds", "steady_turn",
+           "steady_turn_at_roll", "steer_torque_response"]
 
 
 def _p(unit: str, lo: float, hi: float, doc: str, *, lo_open: bool = False,
@@ -84,8 +84,8 @@ class BenchmarkParameters:
     IBzz : float
         Rear frame moment of inertia about z. [kg m^2]
     IBxz : float
-        Rear frame product of inertia xz (the paper's sign convention, I_xz = -int x z dm is
-        not used: the tensor entry is IBxz). [kg m^2]
+        Rear frame product of inertia: the xz entry of its inertia tensor about its mass
+        centre, -integral of x z dm (Table 1's convention). [kg m^2]
     xH : float
         Front frame (fork and handlebar) mass centre, forward of the rear contact. [m]
     zH : float
@@ -99,7 +99,7 @@ class BenchmarkParameters:
     IHzz : float
         Front frame moment of inertia about z. [kg m^2]
     IHxz : float
-        Front frame product of inertia xz (tensor entry). [kg m^2]
+        Front frame product of inertia: the xz entry of its inertia tensor. [kg m^2]
     rF : float
         Front wheel radius. [m]
     mF : float
@@ -173,7 +173,7 @@ class BenchmarkParameters:
 
 @dataclass(frozen=True)
 class CanonicalMatrices:
-    """The benchmark's canonical coefficient matrices, equation (A.1). Each of shape (2, 2).
+    """The benchmark's canonical coefficient matrices, Appendix A. Each of shape (2, 2).
 
     Attributes
     ----------
@@ -218,16 +218,17 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
 
     Notes
     -----
-    Meijaard et al. 2007, Appendix A, equations (A 1)-(A 27): total mass and mass centre (T),
-    front assembly (A = H + F), its inertia about the steering axis (lambda) and the products
-    with x and z, the trail ratio mu = c cos(lam) / w, the wheels' gyrostatic coefficients
-    S_R = IRyy / rR, S_F = IFyy / rF, and the static moment S_A = mA uA + mu mT xT.
+    Meijaard et al. 2007, Appendix A (docs/model/whipple.md, section 1): total mass and mass
+    centre (T), front assembly (A = H + F), its inertia about the steering axis (lambda) and
+    the products with x and z, the trail ratio mu = c cos(lam) / w, the wheels' gyrostatic
+    coefficients S_R = IRyy / rR, S_F = IFyy / rF, and the static moment
+    S_A = mA uA + mu mT xT.
     """
     p = _check_params(params)
     w, c, lam, rR, rF = p.w, p.c, p.lam, p.rR, p.rF
     sl, cl = math.sin(lam), math.cos(lam)
     IRzz, IFzz = p.IRxx, p.IFxx
-    # whole bicycle (A 1)-(A 6)
+    # whole bicycle, inertia about the rear contact
     mT = p.mR + p.mB + p.mH + p.mF
     xT = (p.xB * p.mB + p.xH * p.mH + w * p.mF) / mT
     zT = (-rR * p.mR + p.zB * p.mB + p.zH * p.mH - rF * p.mF) / mT
@@ -235,7 +236,7 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
             + p.mH * p.zH ** 2 + p.mF * rF ** 2)
     ITxz = p.IBxz + p.IHxz - p.mB * p.xB * p.zB - p.mH * p.xH * p.zH + p.mF * w * rF
     ITzz = IRzz + p.IBzz + p.IHzz + IFzz + p.mB * p.xB ** 2 + p.mH * p.xH ** 2 + p.mF * w ** 2
-    # front assembly (A 7)-(A 13)
+    # front assembly, inertia about its own mass centre, then about the steering axis
     mA = p.mH + p.mF
     xA = (p.xH * p.mH + w * p.mF) / mA if mA > 0 else w
     zA = (p.zH * p.mH - rF * p.mF) / mA if mA > 0 else -rF
@@ -250,7 +251,6 @@ def canonical_matrices(params: BenchmarkParameters) -> CanonicalMatrices:
     SR, SF = p.IRyy / rR, p.IFyy / rF
     ST = SR + SF
     SA = mA * uA + mu * mT * xT
-    # (A 20)-(A 27)
     M = np.array([[ITxx, IAlx + mu * ITxz],
                   [IAlx + mu * ITxz, IAll + 2.0 * mu * IAlz + mu ** 2 * ITzz]])
     K0 = np.array([[mT * zT, -SA],
@@ -353,6 +353,56 @@ def modes(params: BenchmarkParameters, speeds) -> stab.Modes:
     """
     v, _ = _speeds(speeds)
     return stab.compute_modes(v, state_matrix(params, v), RULES)
+
+
+def mode_shape(params: BenchmarkParameters, modes: stab.Modes, name: str, *,
+               reference: str | None = "roll", real_pair: bool = False) -> stab.ModeShape:
+    """Roll, steer, yaw and lateral motion of a bicycle mode.
+
+    Parameters
+    ----------
+    params : BenchmarkParameters
+        The bicycle the modes belong to.
+    modes : stability.Modes
+        From :func:`modes`.
+    name : str
+        "weave", "capsize", "castering" (or "weave (real pair)").
+    reference : str or None
+        Coordinate normalised to 1 with phase 0: "roll", "steer", "yaw", "lateral", or None for
+        the largest (lateral scaled by the wheelbase).
+    real_pair : bool
+        Count "<name> (real pair)" as the mode (see :meth:`stability.Modes.mode`).
+
+    Returns
+    -------
+    stability.ModeShape
+        Coordinates ("roll", "steer", "yaw", "lateral"): roll, steer and heading [rad], lateral
+        displacement of the rear contact [m], per unit of the reference.
+
+    Notes
+    -----
+    In a mode q = q0 exp(lambda t) the linearised kinematics psi' = (v delta + c delta')
+    cos(lam) / w and y' = v psi give psi = (v / lambda + c) cos(lam) / w delta and
+    y = v psi / lambda (docs/model/whipple.md, section 2). Where lambda is 0 (capsize exactly
+    at v_c) the heading grows linearly in time and has no finite amplitude; lambda is then
+    floored at 1e-12 1/s.
+    """
+    _check_params(params)
+    track = modes.mode(name, real_pair=real_pair)
+    n = modes.speeds.shape[0]
+    rows = np.arange(n)
+    col = np.where(track.present, track.column, 0)
+    lam = modes.eigenvalues[rows, col]
+    lam = np.where(np.abs(lam) < stab._TINY_RATE, stab._TINY_RATE, lam)
+    v = modes.speeds
+    roll = modes.eigenvectors[rows, 0, col]
+    steer = modes.eigenvectors[rows, 1, col]
+    yaw = (v / lam + params.c) * math.cos(params.lam) / params.w * steer
+    lateral = v * yaw / lam
+    return stab.shape_from_amplitudes(track, np.column_stack([roll, steer, yaw, lateral]),
+                                      ("roll", "steer", "yaw", "lateral"),
+                                      ("rad", "rad", "rad", "m"), [1.0, 1.0, 1.0, params.w],
+                                      reference=reference)
 
 
 # ------------------------------------------------------------------------- critical speeds
@@ -496,23 +546,24 @@ def critical_speeds(params: BenchmarkParameters, speed_max: float = 10.0, *,
             om_w = float(abs(modes(params, [v_w]).mode("weave").eigenvalue[0].imag))
             break
 
-    # v_c: det(g K0 + v^2 K2) = 0, a polynomial in u = v^2
+    # v_c: det(g K0 + v^2 K2) = a0(v) = 0, a polynomial in u = v^2
     v_c = None
-    a0 = c[0]
-    u_roots = np.roots(a0[::2][::-1]) if np.any(a0[::2][1:] != 0) else np.array([])
+    P = np.polynomial.polynomial
+    a0, da0 = c[0], P.polyder(c[0])
+    even = a0[::2]  # a0 has only even powers of v
+    u_roots = np.roots(even[::-1]) if np.any(even[1:] != 0) else np.array([])
     for u in np.sort(u_roots[np.isreal(u_roots)].real):
         if not 0 < u <= speed_max ** 2:
             continue
-        root = float(brentq(lambda x: np.polynomial.polynomial.polyval(x, a0),
-                            math.sqrt(u) * (1 - 1e-9), min(math.sqrt(u) * (1 + 1e-9), speed_max),
-                            xtol=1e-15, rtol=1e-15)) \
-            if np.polynomial.polynomial.polyval(math.sqrt(u) * (1 - 1e-9), a0) \
-            * np.polynomial.polynomial.polyval(min(math.sqrt(u) * (1 + 1e-9), speed_max), a0) < 0 \
-            else math.sqrt(u)
+        root = math.sqrt(u)
+        for _ in range(3):  # Newton polish of the companion-matrix root
+            slope = P.polyval(root, da0)
+            if slope != 0:
+                root -= P.polyval(root, a0) / slope
         j = int(np.searchsorted(v, root))
         lo, hi = max(j - 1, 0), min(j + 1, v.size - 1)
         if capsize.present[lo] and capsize.present[hi] and capsize.real[lo] < 0 <= capsize.real[hi]:
-            v_c = root
+            v_c = float(root)
             break
     return CriticalSpeeds(v_d, lam_d, v_w, om_w, v_c)
 
@@ -591,7 +642,8 @@ def steady_turn(params: BenchmarkParameters, speed, steer_torque) -> SteadyTurn:
 
     Notes
     -----
-    Meijaard et al. 2007, equation (A 1) with q'' = q' = 0 (a steady turn of the linear model).
+    Meijaard et al. 2007, the linearised equations of motion with q'' = q' = 0 (a steady
+    turn of the linear model); docs/model/whipple.md, section 3.
     """
     _check_params(params)
     v = np.asarray(speed, dtype=float)
@@ -628,8 +680,9 @@ def steady_turn_at_roll(params: BenchmarkParameters, speed, roll) -> SteadyTurn:
     Returns
     -------
     SteadyTurn
-        From the roll row of (A 1), delta = -(g K0 + v^2 K2)[0, 0] phi / (g K0 + v^2 K2)[0, 1];
-        then T_delta from the steer row. At v_c the torque vanishes: a hands-free turn.
+        From the roll row of the equations,
+        delta = -(g K0 + v^2 K2)[0, 0] phi / (g K0 + v^2 K2)[0, 1]; then T_delta from the
+        steer row. At v_c the torque vanishes: a hands-free turn.
 
     Raises
     ------
@@ -716,7 +769,7 @@ def steer_torque_response(params: BenchmarkParameters, speed: float, steer_torqu
     -----
     The states [phi, delta, phi', delta'] are extended with the heading psi and the lateral
     position y of the rear contact, psi' = (v delta + c delta') cos(lam) / w (Meijaard et al.
-    2007, equation 3.5 linearised) and y' = v psi, and integrated by
+    2007, the rear frame's yaw kinematics, linearised) and y' = v psi, and integrated by
     :func:`stability.response`.
     """
     v, scalar = _speeds(speed)
