@@ -226,8 +226,7 @@ def test_steady_turn_agrees_with_turn_corrected_on_the_shared_physics(speed):
     assert d_lin == pytest.approx(d, rel=0.05)
     assert r_lin == pytest.approx(radius, rel=0.01)
     # The torque is the small difference of moments near 2 N m (the front load's and the
-    # front side force's about the steering axis); the 1-kg front frame that turn_corrected
-    # leaves out of its front load moves those by 0.03 N m, hence 5 % or 0.01 N m.
+    # front side force's about the steering axis): 5 %, or 0.01 N m (0.5 % of those).
     assert t_lin == pytest.approx(torque, rel=0.05, abs=0.01)
 
 
