@@ -4,6 +4,8 @@ import dataclasses
 import importlib.util
 import math
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -240,6 +242,29 @@ def test_steady_turn_of_the_full_machine_radius_agrees_steer_and_torque_do_not()
     assert 0.4 < t_lin / torque < 0.8
 
 
+# ---------------------------------------------------------------- labels
+
+def test_every_named_mode_is_present_once_at_every_speed():
+    m = modes(SHARP_1971, np.linspace(0.2, 100.0, 500))
+    for name in ("weave", "wobble", "capsize"):
+        assert m.mode(name, real_pair=True).present.all(), name
+    counts = np.array([[np.sum(row == n) for n in ("weave", "wobble", "capsize")] for row in m.labels])
+    assert np.all(counts == [2, 2, 1])                 # a conjugate pair each, one real root
+    wob = m.mode("wobble")
+    assert np.all((wob.frequency_hz > 7.5) & (wob.frequency_hz < 12.0))
+    assert np.all(m.mode("weave").frequency_hz < 4.0)
+
+
+def test_wobble_moves_the_steer_weave_the_whole_machine():
+    m = modes(SHARP_1971, [30.0])
+    wob = stab.mode_shape(m, "wobble", reference="steer")
+    wea = stab.mode_shape(m, "weave", reference="steer")
+    share = dict(zip(wob.coordinates, wob.magnitude[0]))
+    assert share["steer"] > 5 * share["roll"]          # the front frame shakes about the axis
+    share = dict(zip(wea.coordinates, wea.magnitude[0]))
+    assert share["roll"] > 0.3 * share["steer"]         # roll and yaw take part in the weave
+
+
 # ---------------------------------------------------------------- countersteering
 
 def test_countersteering_left_torque_turns_right():
@@ -266,6 +291,13 @@ def test_committed_code_matches_a_fresh_derivation():
 
 
 # ---------------------------------------------------------------- bad input
+
+def test_runtime_needs_no_sympy():
+    code = "import sys, motodyn_core.sharp; print('sympy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=ROOT)
+    assert out.stdout.strip() == "False"
+
 
 @pytest.mark.parametrize("speed", [0.0, -1.0, float("nan"), float("inf"), [5.0, 0.0]])
 def test_bad_speed(speed):
