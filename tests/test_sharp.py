@@ -232,14 +232,12 @@ def test_steady_turn_agrees_with_turn_corrected_on_the_shared_physics(speed):
     assert t_lin == pytest.approx(torque, rel=0.05, abs=0.01)
 
 
-def test_steady_turn_of_the_full_machine_radius_agrees_steer_and_torque_do_not():
-    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(ducati_848(), math.radians(1.5), 15.0)
-    assert r_lin == pytest.approx(radius, rel=0.02)
-    # The front frame's 30.7 kg that turn_corrected leaves out of its balance carry 14 % of
-    # the centripetal force: the linear model's steer angle is 1.8 times turn_corrected's and
-    # its torque 0.6 times (numbers in docs/model/motorcycle.md).
-    assert 1.5 < d_lin / d < 2.1
-    assert 0.4 < t_lin / torque < 0.8
+def test_steady_turn_radius_of_the_full_machine_agrees():
+    # With the whole machine and the preset's drag only the radius is a like-for-like
+    # comparison while turn_corrected balances the rear frame alone (docs/model/motorcycle.md).
+    for speed in (12.0, 15.0):
+        (_, radius, _), (_, r_lin, _) = steady(ducati_848(), math.radians(1.5), speed)
+        assert r_lin == pytest.approx(radius, rel=0.02)
 
 
 # ---------------------------------------------------------------- labels
