@@ -7,8 +7,15 @@ E dx/dt = F x + G T with x = STATES and T the steering torque [N m].
 
 import numpy as np
 
-STATES = ('lateral_velocity', 'yaw_rate', 'roll_rate', 'roll', 'steer_rate', 'steer', 'front_side_force', 'rear_side_force')
-PARAMETERS = ('rear_mass', 'front_mass', 'rear_roll_inertia', 'rear_yaw_inertia', 'rear_product_inertia', 'front_roll_inertia', 'front_yaw_inertia', 'rear_cg_x', 'rear_cg_height', 'front_cg_x', 'front_cg_height', 'wheelbase', 'trail', 'caster', 'front_wheel_radius', 'rear_wheel_radius', 'front_wheel_inertia', 'rear_wheel_inertia', 'front_cornering_stiffness', 'front_camber_stiffness', 'rear_cornering_stiffness', 'rear_camber_stiffness', 'front_relaxation_length', 'rear_relaxation_length', 'steering_damping', 'gravity')
+STATES = ('lateral_velocity', 'yaw_rate', 'roll_rate', 'roll', 'steer_rate', 'steer',
+          'front_side_force', 'rear_side_force')
+PARAMETERS = ('rear_mass', 'front_mass', 'rear_roll_inertia', 'rear_yaw_inertia',
+              'rear_product_inertia', 'front_roll_inertia', 'front_yaw_inertia', 'rear_cg_x',
+              'rear_cg_height', 'front_cg_x', 'front_cg_height', 'wheelbase', 'trail', 'caster',
+              'front_wheel_radius', 'rear_wheel_radius', 'front_wheel_inertia',
+              'rear_wheel_inertia', 'front_cornering_stiffness', 'front_camber_stiffness',
+              'rear_cornering_stiffness', 'rear_camber_stiffness', 'front_relaxation_length',
+              'rear_relaxation_length', 'steering_damping', 'gravity')
 
 
 def descriptor(params, speed):

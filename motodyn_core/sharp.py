@@ -20,7 +20,6 @@ Dynamics*, ch. 6.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -31,14 +30,14 @@ from . import stability as stab
 from .errors import ValidationError
 from .setup import _num, _Params
 
-__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "to_benchmark", "state_matrices",
-           "RULES", "modes",
-           "CriticalSpeeds", "critical_speeds", "SteerResponse", "steer_torque_response"]
+__all__ = ["STATES", "SharpParameters", "SHARP_1971", "from_setup", "to_benchmark",
+           "state_matrices", "RULES", "modes", "CriticalSpeeds", "critical_speeds",
+           "SteerResponse", "steer_torque_response"]
 
 #: State names, in the order of the rows of the state matrix.
 STATES = _gen.STATES
 
-# Sharp 1971 Appendix 3 is in British units; these are exact conversion factors.
+# Sharp 1971 Appendix 3 is in British units; conversion factors to 8 significant digits.
 _SLUG = 14.593903        # kg
 _SLUG_FT2 = 1.3558179    # kg m^2
 _FT = 0.3048             # m
@@ -51,37 +50,76 @@ class SharpParameters(_Params):
 
     Positions are at zero roll and steer, from the rear contact point (x forward) and above
     the ground. The frames' masses and inertias include their wheels except for the wheels'
-    spin inertias, which are separate (the engine flywheel, geared, is in the rear's).
-    Sources of :data:`SHARP_1971`'s values: Sharp 1971 Appendix 3 (STABILITY.md section 2).
+    spin inertias, which are separate (the engine flywheel, geared, is in the rear's). Each
+    field's range is in its metadata; :func:`from_setup` says which setup field gives it.
+
+    Attributes
+    ----------
+    rear_mass, front_mass : float
+        M_r (rear frame, rider, rear wheel), M_f (fork, handlebar, front wheel). [kg]
+        Sharp 1971 Appendix 3: 14.9 and 2.1 slug.
+    rear_roll_inertia, rear_yaw_inertia : float
+        I_rx, I_rz about the rear frame's mass centre. [kg m^2] Appendix 3: 23 and 15.54 slug ft^2.
+    rear_product_inertia : float
+        C_rxz, the integral of x z dm about that centre, x forward, z down. [kg m^2]
+        Appendix 3: 1.28 slug ft^2.
+    front_roll_inertia, front_yaw_inertia : float
+        I_fx, I_fz about the front frame's mass centre, perpendicular to and along the
+        steering axis. [kg m^2] Appendix 3: 0.91 and 0.326 slug ft^2.
+    rear_cg_x, rear_cg_height : float
+        b, h of the rear frame's mass centre. [m] Appendix 3: 1.574, 2.02 ft.
+    front_cg_x, front_cg_height : float
+        The front frame's mass centre. [m] From Appendix 3's Z_f = 226 lb and e = 0.08 ft
+        (docs/model/motorcycle.md, "Parameters").
+    wheelbase, trail : float
+        w (Cossalter p. 262 and the thesis's Table 9: 1.414 m), t (0.38 ft). [m]
+    caster : float
+        epsilon, steering axis from the vertical, top backwards. [rad] Appendix 3: 0.4715.
+    front_wheel_radius, rear_wheel_radius : float
+        R_f, R_r. [m] Appendix 3: 1 ft.
+    front_wheel_inertia, rear_wheel_inertia : float
+        Spin inertias i_fy, i_ry (the rear's with the geared flywheel). [kg m^2]
+        Appendix 3: 0.53, 0.775 slug ft^2.
+    front_cornering_stiffness, front_camber_stiffness : float
+        C_f1, C_f2. [N/rad] Appendix 3: 2512, 211 lb/rad.
+    rear_cornering_stiffness, rear_camber_stiffness : float
+        C_r1, C_r2. [N/rad] Appendix 3: 3559, 298 lb/rad.
+    front_relaxation_length, rear_relaxation_length : float
+        sigma_f, sigma_r. [m] Appendix 3: 0.8 ft.
+    steering_damping : float
+        K. [N m s/rad] Appendix 3: 5 lb ft s/rad.
+    gravity : float
+        g. [m/s^2] 9.81 (32.2 ft/s^2).
     """
 
     _section = "sharp"
     rear_mass: float = _num("kg", 1.0, 2000.0, "Rear frame mass with rider and rear wheel, M_r")
-    front_mass: float = _num("kg", 0.1, 200.0, "Front frame (steering assembly and front wheel) mass, M_f")
-    rear_roll_inertia: float = _num("kg*m^2", 0.0, 500.0, "Rear frame roll inertia about its mass centre, I_rx",
+    front_mass: float = _num("kg", 0.1, 200.0, "Front frame mass (steering assembly, front wheel)")
+    rear_roll_inertia: float = _num("kg*m^2", 0.0, 500.0, "Rear frame roll inertia I_rx",
                                     lo_open=True)
-    rear_yaw_inertia: float = _num("kg*m^2", 0.0, 500.0, "Rear frame yaw inertia about its mass centre, I_rz",
+    rear_yaw_inertia: float = _num("kg*m^2", 0.0, 500.0, "Rear frame yaw inertia I_rz",
                                    lo_open=True)
-    rear_product_inertia: float = _num("kg*m^2", -100.0, 100.0,
-                                       "Rear frame product of inertia C_rxz = integral of x z dm about its "
-                                       "mass centre (x forward, z down)")
-    front_roll_inertia: float = _num("kg*m^2", 0.0, 50.0, "Front frame inertia about an axis through its mass "
-                                     "centre perpendicular to the steering axis (in the plane of symmetry), I_fx")
-    front_yaw_inertia: float = _num("kg*m^2", 0.0, 50.0, "Front frame inertia about an axis through its mass "
-                                    "centre parallel to the steering axis, I_fz", lo_open=True)
-    rear_cg_x: float = _num("m", 0.0, 3.0, "Rear frame mass centre ahead of the rear contact, b", lo_open=True)
-    rear_cg_height: float = _num("m", 0.0, 2.0, "Rear frame mass centre height, h", lo_open=True)
-    front_cg_x: float = _num("m", 0.0, 3.5, "Front frame mass centre ahead of the rear contact", lo_open=True)
-    front_cg_height: float = _num("m", 0.0, 2.0, "Front frame mass centre height", lo_open=True)
+    rear_product_inertia: float = _num("kg*m^2", -100.0, 100.0, "Rear frame product of inertia "
+                                       "C_rxz, integral of x z dm (x forward, z down)")
+    front_roll_inertia: float = _num("kg*m^2", 0.0, 50.0, "Front frame inertia I_fx about an "
+                                     "axis perpendicular to the steering axis")
+    front_yaw_inertia: float = _num("kg*m^2", 0.0, 50.0, "Front frame inertia I_fz about an "
+                                    "axis parallel to the steering axis", lo_open=True)
+    rear_cg_x: float = _num("m", 0.0, 3.0, "Rear frame centre ahead of the rear contact, b",
+                            lo_open=True)
+    rear_cg_height: float = _num("m", 0.0, 2.0, "Rear frame centre height, h", lo_open=True)
+    front_cg_x: float = _num("m", 0.0, 3.5, "Front frame centre ahead of the rear contact",
+                             lo_open=True)
+    front_cg_height: float = _num("m", 0.0, 2.0, "Front frame centre height", lo_open=True)
     wheelbase: float = _num("m", 0.5, 3.0, "Wheelbase w (contact to contact)")
-    trail: float = _num("m", -0.3, 0.5, "Mechanical trail t (front contact behind the steering axis's foot)")
-    caster: float = _num("rad", -math.radians(10.0), math.radians(60.0), "Caster angle epsilon (steering "
-                         "axis from the vertical, top backwards)")
+    trail: float = _num("m", -0.3, 0.5, "Trail t (front contact behind the axis's foot)")
+    caster: float = _num("rad", -math.radians(10.0), math.radians(60.0),
+                         "Caster epsilon (steering axis from the vertical, top backwards)")
     front_wheel_radius: float = _num("m", 0.1, 1.0, "Front wheel radius R_f")
     rear_wheel_radius: float = _num("m", 0.1, 1.0, "Rear wheel radius R_r")
     front_wheel_inertia: float = _num("kg*m^2", 0.0, 10.0, "Front wheel spin inertia i_fy")
-    rear_wheel_inertia: float = _num("kg*m^2", 0.0, 20.0, "Rear wheel spin inertia with the geared engine "
-                                     "flywheel, i_ry")
+    rear_wheel_inertia: float = _num("kg*m^2", 0.0, 20.0, "Rear wheel spin inertia i_ry with "
+                                     "the geared engine flywheel")
     front_cornering_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Front cornering stiffness C_f1",
                                             lo_open=True)
     front_camber_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Front camber stiffness C_f2")
@@ -90,7 +128,8 @@ class SharpParameters(_Params):
     rear_camber_stiffness: float = _num("N/rad", 0.0, 1.0e12, "Rear camber stiffness C_r2")
     front_relaxation_length: float = _num("m", 0.0, 2.0, "Front tyre relaxation length sigma_f",
                                           lo_open=True)
-    rear_relaxation_length: float = _num("m", 0.0, 2.0, "Rear tyre relaxation length sigma_r", lo_open=True)
+    rear_relaxation_length: float = _num("m", 0.0, 2.0, "Rear tyre relaxation length sigma_r",
+                                         lo_open=True)
     steering_damping: float = _num("N*m*s/rad", 0.0, 1000.0, "Steering damper K")
     gravity: float = _num("m/s^2", 0.0, 30.0, "Gravitational acceleration g", lo_open=True)
 
@@ -226,7 +265,8 @@ def _speeds(speed) -> tuple[np.ndarray, bool]:
     u = np.atleast_1d(u)
     if u.ndim != 1:
         raise ValidationError(f"speed must be a scalar or a 1-D array, got shape {u.shape}",
-                              field="speed", value=u.shape, unit="m/s", allowed="a scalar or 1-D array")
+                              field="speed", value=u.shape, unit="m/s",
+                              allowed="a scalar or 1-D array")
     bad = ~np.isfinite(u) | (u <= 0)
     if bad.any():
         x = u[np.flatnonzero(bad)[0]]
@@ -408,8 +448,9 @@ class SteerResponse:
     y: np.ndarray
 
 
-def steer_torque_response(params: SharpParameters, speed: float, steer_torque, time) -> SteerResponse:
-    """Exact linear response to a steering torque held constant between samples, from straight running.
+def steer_torque_response(params: SharpParameters, speed: float, steer_torque,
+                          time) -> SteerResponse:
+    """Exact linear response to a steering torque held between samples, from straight running.
 
     Parameters
     ----------

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import textwrap
 import sys
 
 import sympy as sm
@@ -91,7 +92,7 @@ def derive():
     Wf = me.ReferenceFrame("Wf")
     Wf.set_ang_vel(F, -u0 / Rf * F.y)
 
-    O = me.Point("O")                                  # rear contact: stays put under roll (thin wheel)
+    O = me.Point("O")                                  # rear contact: fixed under roll (thin wheel)
     O.set_vel(N, u0 * A.x + v * A.y)
     Gr = O.locatenew("Gr", b * B.x - h * B.z)
     Gr.v2pt_theory(O, N, B)
@@ -150,7 +151,8 @@ def derive():
     us = [v, r, p, dd]
     udots = [x.diff() for x in us]
     # Plain symbols for the time functions (derivatives first: xreplace matches top-down).
-    plain = {x: sm.Symbol(f"_{i}") for i, x in enumerate(udots + [psi, phi, delta, v, r, p, dd, Yf, Yr, T])}
+    plain = {x: sm.Symbol(f"_{i}")
+             for i, x in enumerate(udots + [psi, phi, delta, v, r, p, dd, Yf, Yr, T])}
     zero = {s: 0 for s in plain.values()}
 
     def lin(expr, wrt):
@@ -176,8 +178,9 @@ def derive():
         E[row, row] = 1
         Fm[row, src] = 1
     # Tyres: (sigma/u) Y' + Y = C_alpha alpha + C_gamma gamma.
-    for row, sigma, c1, c2, al, ga, Y in ((6, P["front_relaxation_length"], Cf1, Cf2, alpha_f, gamma_f, Yf),
-                                          (7, P["rear_relaxation_length"], Cr1, Cr2, alpha_r, gamma_r, Yr)):
+    tyres = ((6, P["front_relaxation_length"], Cf1, Cf2, alpha_f, gamma_f),
+             (7, P["rear_relaxation_length"], Cr1, Cr2, alpha_r, gamma_r))
+    for row, sigma, c1, c2, al, ga in tyres:
         # Written as Y' = (u / sigma) (C_alpha alpha + C_gamma gamma - Y), so that E is free of u.
         E[row, row] = 1
         Fm[row, row] = -u0 / sigma
@@ -202,8 +205,8 @@ E dx/dt = F x + G T with x = STATES and T the steering torque [N m].
 
 import numpy as np
 
-STATES = {states!r}
-PARAMETERS = {parameters!r}
+STATES = {states}
+PARAMETERS = {parameters}
 
 
 def descriptor(params, speed):
@@ -215,6 +218,13 @@ def descriptor(params, speed):
     u = np.asarray(speed, dtype=float)
     n = u.shape[0]
 '''
+
+
+def _tuple_text(names, indent: int) -> str:
+    """A tuple of strings as Python source, wrapped at 100 columns after ``indent`` columns."""
+    body = textwrap.fill(", ".join(repr(n) for n in names), width=99 - indent,
+                         break_long_words=False, break_on_hyphens=False)
+    return "(" + body.replace("\n", "\n" + " " * (indent + 1)) + ")"
 
 
 def generate(E, Fm, G, syms) -> str:
@@ -230,7 +240,7 @@ def generate(E, Fm, G, syms) -> str:
                     entries.append((name, i, j, m[i, j]))
     subs, reduced = sm.cse([e for *_, e in entries], symbols=sm.numbered_symbols("x"))
     printer = sm.printing.numpy.NumPyPrinter({"fully_qualified_modules": True})
-    lines = [HEADER.format(states=STATES, parameters=PARAMETERS)]
+    lines = [HEADER.format(states=_tuple_text(STATES, 9), parameters=_tuple_text(PARAMETERS, 13))]
     used = set().union(*(e.free_symbols for *_, e in entries)) | set().union(
         *(e.free_symbols for _, e in subs))
     for name in PARAMETERS:
@@ -238,7 +248,8 @@ def generate(E, Fm, G, syms) -> str:
             lines.append(f"    {name} = float(params.{name})\n")
     for s, e in subs:
         lines.append(f"    {s} = {printer.doprint(e)}\n")
-    lines.append("    E = np.zeros((8, 8))\n    F = np.zeros((n, 8, 8))\n    G = np.zeros((8, 1))\n")
+    lines.append("    E = np.zeros((8, 8))\n    F = np.zeros((n, 8, 8))\n"
+                 "    G = np.zeros((8, 1))\n")
     for (name, i, j, _), e in zip(entries, reduced):
         index = f"[:, {i}, {j}]" if name == "F" else f"[{i}, {j}]"
         lines.append(f"    {name}{index} = {printer.doprint(e)}\n")

@@ -17,8 +17,8 @@ from motodyn_core import ducati_848
 from motodyn_core import stability as stab
 from motodyn_core import whipple
 from motodyn_core.errors import ValidationError
-from motodyn_core.sharp import (SHARP_1971, STATES, critical_speeds, from_setup, modes, state_matrices,
-                                steer_torque_response, to_benchmark)
+from motodyn_core.sharp import (SHARP_1971, STATES, critical_speeds, from_setup, modes,
+                                state_matrices, steer_torque_response, to_benchmark)
 from motodyn_core.turning import turn_corrected
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -201,8 +201,9 @@ def test_real_tyres_and_damper_move_the_critical_speeds(critical, bicycle_of_sha
 # ---------------------------------------------------------------- steady turning
 
 def steady(setup, roll, speed):
-    """(steer [rad], radius [m], torque [N m]): turn_corrected at (roll, speed), and the linear model."""
-    d = brentq(lambda x: float(turn_corrected(setup, roll, x).speed) - speed, 1e-5, math.radians(20))
+    """(steer [rad], radius [m], torque [N m]) of turn_corrected and of the linear model."""
+    d = brentq(lambda x: float(turn_corrected(setup, roll, x).speed) - speed, 1e-5,
+               math.radians(20))
     c = turn_corrected(setup, roll, d)
     A, B = state_matrices(from_setup(setup), speed)
     x = -np.linalg.solve(A, B)[:, 0]                    # states per N m of steady torque
@@ -215,7 +216,8 @@ def _variant(front_mass=None, drag=False):
     if front_mass is not None:
         s = dataclasses.replace(s, chassis=dataclasses.replace(s.chassis, front_mass=front_mass))
     if not drag:
-        s = dataclasses.replace(s, vehicle=dataclasses.replace(s.vehicle, drag_area=0.05, air_density=0.5))
+        s = dataclasses.replace(s, vehicle=dataclasses.replace(s.vehicle, drag_area=0.05,
+                                                               air_density=0.5))
     return s
 
 
@@ -224,7 +226,8 @@ def test_steady_turn_agrees_with_turn_corrected_on_the_shared_physics(speed):
     # The linear model has no drag, and turn_corrected balances the rear frame's mass only
     # (docs/model/motorcycle.md, "Steady turning"): with the front frame at 1 kg and the
     # least drag a setup allows, the two models describe the same machine.
-    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(_variant(front_mass=1.0), math.radians(1.5), speed)
+    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(_variant(front_mass=1.0),
+                                                        math.radians(1.5), speed)
     assert d_lin == pytest.approx(d, rel=0.05)
     assert r_lin == pytest.approx(radius, rel=0.01)
     # The torque is the small difference of moments near 2 N m (the front load's and the
@@ -246,7 +249,8 @@ def test_every_named_mode_is_present_once_at_every_speed():
     m = modes(SHARP_1971, np.linspace(0.2, 100.0, 500))
     for name in ("weave", "wobble", "capsize"):
         assert m.mode(name, real_pair=True).present.all(), name
-    counts = np.array([[np.sum(row == n) for n in ("weave", "wobble", "capsize")] for row in m.labels])
+    counts = np.array([[np.sum(row == n) for n in ("weave", "wobble", "capsize")]
+                       for row in m.labels])
     assert np.all(counts == [2, 2, 1])                 # a conjugate pair each, one real root
     wob = m.mode("wobble")
     assert np.all((wob.frequency_hz > 7.5) & (wob.frequency_hz < 12.0))
@@ -281,7 +285,8 @@ def test_countersteering_left_torque_turns_right():
 # ---------------------------------------------------------------- the derivation
 
 def test_committed_code_matches_a_fresh_derivation():
-    spec = importlib.util.spec_from_file_location("derive_sharp", ROOT / "scripts" / "derive_sharp.py")
+    spec = importlib.util.spec_from_file_location("derive_sharp",
+                                                  ROOT / "scripts" / "derive_sharp.py")
     derive = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(derive)
     text = derive.generate(*derive.derive())
