@@ -70,6 +70,21 @@ def test_table_9_placement_gives_sharps_front_load_too():
     assert abs(p.front_cg_height - SHARP_1971.front_cg_height) < 0.02
 
 
+def test_from_setup_reads_chassis_tyres_and_vehicle():
+    s = ducati_848()
+    p = from_setup(s)
+    assert (p.front_wheel_radius, p.rear_wheel_radius) == pytest.approx((0.2999, 0.3149))
+    assert p.gravity == s.vehicle.gravity and p.wheelbase == s.vehicle.wheelbase
+    assert p.rear_mass == 217.5 and p.front_cornering_stiffness == 11200.0
+    s2 = dataclasses.replace(s, chassis=dataclasses.replace(s.chassis, front_relaxation_length=0.5,
+                                                            steering_damping=20.0),
+                             tyres=dataclasses.replace(s.tyres, rear="190/50 ZR17"))
+    p2 = from_setup(s2)
+    assert p2.front_relaxation_length == 0.5 and p2.rear_relaxation_length == 0.244
+    assert p2.steering_damping == 20.0
+    assert p2.rear_wheel_radius == pytest.approx((17 * 25.4 + 2 * 95) / 2000)
+
+
 # ---------------------------------------------------------------- shapes and structure
 
 def test_shapes_and_scalar_in_scalar_out():
