@@ -155,10 +155,16 @@ def derive():
              for i, x in enumerate(udots + [psi, phi, delta, v, r, p, dd, Yf, Yr, T])}
     zero = {s: 0 for s in plain.values()}
 
+    sin2, one_minus_cos2 = sm.sin(eps) ** 2, 1 - sm.cos(eps) ** 2
+
+    def canonical(expr):
+        """Expanded, with sin^2(eps) written as 1 - cos^2(eps): a cheap normal form."""
+        return sm.expand(sm.expand(expr).subs(sin2, one_minus_cos2))
+
     def lin(expr, wrt):
         """First-order coefficients of expr in the variables wrt, at straight running."""
         e = expr.xreplace(plain)
-        return [sm.simplify(sm.diff(e, plain[x]).xreplace(zero)) for x in wrt]
+        return [canonical(sm.diff(e, plain[x]).xreplace(zero)) for x in wrt]
 
     # fr + frstar = 0, linear: -d/d(udot) udot = d/dx x + d/dT T, i.e. E x' = F x + G T.
     kdmap = {psi.diff(): r, phi.diff(): p, delta.diff(): dd}
@@ -186,7 +192,7 @@ def derive():
         Fm[row, row] = -u0 / sigma
         drive = c1 * al + c2 * ga
         for x, c in zip(qs + us, lin(drive, qs + us)):
-            Fm[row, col[x]] += sm.expand(c * u0 / sigma)
+            Fm[row, col[x]] += canonical(c * u0 / sigma)
     for ex in dyn:
         if lin(ex, [psi])[0] != 0:
             raise AssertionError("yaw angle appears in the linear equations")
