@@ -390,13 +390,14 @@ def critical_speeds(params: SharpParameters, speed_min: float = 0.5, speed_max: 
     if isinstance(grid, bool) or not isinstance(grid, (int, np.integer)) or not 10 <= grid <= 10**5:
         raise ValidationError(f"grid = {grid!r} is out of range: allowed 10 to 1e5 intervals",
                               field="grid", value=grid, allowed="integer in [10, 1e5]")
-    lo, _ = _speeds(speed_min)
-    hi, _ = _speeds(speed_max)
-    if not lo[0] < hi[0] <= 1000.0:
-        raise ValidationError(f"speed_max = {hi[0]!r} m/s is out of range: allowed "
-                              f"({lo[0]:g}, 1000] m/s", field="speed_max", value=float(hi[0]),
-                              unit="m/s", allowed=f"({lo[0]:g}, 1000] m/s")
-    speeds = np.linspace(lo[0], hi[0], grid + 1)
+    lo, hi = speed_min, speed_max
+    for name, x, top in (("speed_min", lo, 1000.0), ("speed_max", hi, 1000.0)):
+        ok = isinstance(x, (int, float, np.floating)) and not isinstance(x, bool)
+        if not ok or not (math.isfinite(x) and 0 < x <= top) or (name == "speed_max" and x <= lo):
+            allowed = f"({lo:g}, 1000] m/s" if name == "speed_max" and ok else "(0, 1000] m/s"
+            raise ValidationError(f"{name} = {x!r} m/s is out of range: allowed {allowed}",
+                                  field=name, value=x, unit="m/s", allowed=allowed)
+    speeds = np.linspace(float(lo), float(hi), grid + 1)
 
     def a_of(u):
         return state_matrices(params, u)[0]

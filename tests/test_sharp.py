@@ -338,6 +338,29 @@ def test_bad_parameter(name, value):
     assert name in str(exc.value)
 
 
+@pytest.mark.parametrize("kwargs, field", [({"speed_min": 0.0}, "speed_min"),
+                                           ({"speed_max": float("nan")}, "speed_max"),
+                                           ({"speed_min": 10.0, "speed_max": 5.0}, "speed_max"),
+                                           ({"grid": 3}, "grid")])
+def test_bad_critical_speed_range(kwargs, field):
+    with pytest.raises(ValidationError) as exc:
+        critical_speeds(SHARP_1971, **kwargs)
+    assert exc.value.field == field and field in str(exc.value)
+
+
+def test_no_critical_speed_where_none_in_range():
+    c = critical_speeds(SHARP_1971, 0.5, 40.0, grid=100)
+    assert c.wobble is None and c.weave == pytest.approx(5.788, abs=1e-3)
+    assert critical_speeds(SHARP_1971, 12.0, 40.0, grid=50).capsize is None
+
+
+def test_response_needs_one_speed():
+    t = stab.time_grid(1.0, 0.01)
+    with pytest.raises(ValidationError) as exc:
+        steer_torque_response(SHARP_1971, [10.0, 20.0], np.zeros_like(t), t)
+    assert exc.value.field == "speed"
+
+
 def test_bad_params_type():
     with pytest.raises(ValidationError):
         state_matrices({"rear_mass": 1.0}, 10.0)
