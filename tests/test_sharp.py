@@ -226,36 +226,37 @@ def steady(setup, roll, speed):
     return (d, float(c.radius), float(c.torque)), (x[5] * torque, speed / (x[1] * torque), torque)
 
 
-def _variant(front_mass=None, drag=False):
-    s = ducati_848()
-    if front_mass is not None:
-        s = dataclasses.replace(s, chassis=dataclasses.replace(s.chassis, front_mass=front_mass))
-    if not drag:
-        s = dataclasses.replace(s, vehicle=dataclasses.replace(s.vehicle, drag_area=0.05,
-                                                               air_density=0.5))
-    return s
+def least_drag(setup):
+    """The setup with the least aerodynamic drag it allows (C_D A 0.05 m^2, rho 0.5 kg/m^3)."""
+    return dataclasses.replace(setup, vehicle=dataclasses.replace(setup.vehicle, drag_area=0.05,
+                                                                  air_density=0.5))
 
 
-@pytest.mark.parametrize("speed", [12.0, 15.0])
-def test_steady_turn_agrees_with_turn_corrected_on_the_shared_physics(speed):
-    # The linear model has no drag, and turn_corrected balances the rear frame's mass only
-    # (docs/model/motorcycle.md, "Steady turning"): with the front frame at 1 kg and the
-    # least drag a setup allows, the two models describe the same machine.
-    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(_variant(front_mass=1.0),
-                                                        math.radians(1.5), speed)
-    assert d_lin == pytest.approx(d, rel=0.05)
-    assert r_lin == pytest.approx(radius, rel=0.01)
-    # The torque is the small difference of moments near 2 N m (the front load's and the
-    # front side force's about the steering axis): 5 %, or 0.01 N m (0.5 % of those).
-    assert t_lin == pytest.approx(torque, rel=0.05, abs=0.01)
+@pytest.mark.parametrize("roll_deg", [1.0, 2.0])
+@pytest.mark.parametrize("speed", [12.0, 15.0, 20.0])
+def test_steady_turn_agrees_with_turn_corrected(roll_deg, speed):
+    # The linear model has no drag; with the least drag a setup allows the two models
+    # describe the same machine. Found: steer within 1.03 %, radius 0.04 %, torque 0.5 %; the
+    # steer's last percent is that remaining drag (next test).
+    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(least_drag(ducati_848()),
+                                                        math.radians(roll_deg), speed)
+    assert d_lin == pytest.approx(d, rel=0.02)
+    assert r_lin == pytest.approx(radius, rel=1e-3)
+    assert t_lin == pytest.approx(torque, rel=0.01)
 
 
-def test_steady_turn_radius_of_the_full_machine_agrees():
-    # With the whole machine and the preset's drag only the radius is a like-for-like
-    # comparison while turn_corrected balances the rear frame alone (docs/model/motorcycle.md).
-    for speed in (12.0, 15.0):
-        (_, radius, _), (_, r_lin, _) = steady(ducati_848(), math.radians(1.5), speed)
-        assert r_lin == pytest.approx(radius, rel=0.02)
+def test_drag_is_what_separates_the_steady_turns():
+    # With the preset's drag the steer angles differ by 5.4 % at 15 m/s (docs/model/
+    # motorcycle.md); the gap scales with rho C_D A (0.408 vs 0.025 kg/m: 16.3 times).
+    bike = ducati_848()
+    gaps = []
+    for s in (bike, least_drag(bike)):
+        (d, radius, _), (d_lin, r_lin, _) = steady(s, math.radians(1.5), 15.0)
+        assert r_lin == pytest.approx(radius, rel=1e-3)
+        gaps.append(d_lin / d - 1.0)
+    ratio = (bike.vehicle.air_density * bike.vehicle.drag_area) / (0.5 * 0.05)
+    assert 0.03 < gaps[0] < 0.08
+    assert gaps[0] / gaps[1] == pytest.approx(ratio, rel=0.15)
 
 
 # ---------------------------------------------------------------- labels
