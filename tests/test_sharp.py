@@ -22,7 +22,7 @@ from motodyn_core.sharp import (SHARP_1971, STATES, critical_speeds, from_setup,
 from motodyn_core.turning import turn_corrected
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-LB, FT = 4.4482216, 0.3048
+LB = 4.4482216                   # N per lb
 
 
 def eigenvalues(params, speeds):
