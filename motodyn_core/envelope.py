@@ -377,7 +377,7 @@ def _engine_thrust(mc: _Machine, speed, ratios=None):
     v_top = mc.rev_limit / r[..., -1]
     vc = np.minimum(v, v_top)[..., None]
     w = vc * r
-    p = engine_power(mc.engine, w, clamp=True) * mc.eta
+    p = engine_power(mc.engine, w) * mc.eta
     with np.errstate(divide="ignore", invalid="ignore"):
         thrust = p / np.maximum(vc, 1e-300)
     usable = w <= mc.rev_limit * (1.0 + 1e-12)
@@ -388,7 +388,7 @@ def _engine_thrust(mc: _Machine, speed, ratios=None):
         gear = np.where(below.any(axis=-1), np.argmax(below, axis=-1), n - 1)
     s = np.take_along_axis(thrust, gear[..., None], axis=-1)[..., 0]
     slipping = vc[..., 0] * r[..., 0] < mc.launch_speed
-    s_launch = engine_power(mc.engine, mc.launch_speed, clamp=True) * mc.eta / mc.launch_speed * r[..., 0]
+    s_launch = engine_power(mc.engine, mc.launch_speed) * mc.eta / mc.launch_speed * r[..., 0]
     s = np.where(slipping, s_launch, s)
     gear = np.where(slipping, 0, gear)
     return s, gear
