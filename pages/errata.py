@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import streamlit as st
 
+from motodyn_core import mass_properties
 from motodyn_core.rectilinear import wheelie_threshold
 from motodyn_core.tables import turning_columns
 from motodyn_ui import cached, figures, page, plot, state
@@ -41,11 +42,15 @@ rows = [
     ("5. Trail", "d = 0 contradicts the 0.116 m trail of Table 9: they imply a 0.0351 m fork offset.",
      "normal trail (m)", at(pub, "normal_trail"), at(cor, "normal_trail")),
     ("6. Speed and roll", "V = sqrt(g tan(phi) R) ignores the wheels' gyroscopic moments and uses the rear "
-     "contact's radius instead of the centre of gravity's.", "speed (km/h)", at(pub, "speed", 3.6),
-     at(cor, "speed", 3.6)),
+     "contact's radius instead of the centre of gravity's; the corrected balance has both wheels' gyroscopic "
+     "moments (the front axle's with the exact factor cos(beta) cos(Delta)) and the steered front contact.",
+     "speed (km/h)", at(pub, "speed", 3.6), at(cor, "speed", 3.6)),
     ("7. Handlebar torque", "M = -(F_sf cos B - N_f sin B) a_n is only the tyre forces' moment; the rider's "
      "torque also balances the front wheel's gyroscopic moment and the front assembly's weight and "
      "centrifugal force. Its unit is N m.", "handlebar torque (N m)", at(pub, "torque"), at(cor, "torque")),
+    ("8. Vehicle balance", "The listing balances the 217.5 kg rear assembly alone; the corrected model balances "
+     "the whole machine (rear frame with rider and front assembly, 248.2 kg for the preset).",
+     "rear load (N)", at(pub, "rear_load"), at(cor, "rear_load")),
 ]
 fig = figures.errata_torque_figure(np.degrees(steers), np.asarray(pub.torque)[0], np.asarray(cor.torque)[0], roll)
 page.chart(plot.named(fig, "errata-handlebar-torque", [s.name], "published-and-corrected"), key="err_fig")
@@ -69,7 +74,33 @@ st.markdown(
     f"- Table 1 stops at 11000 rpm; the thesis's curves only come out if its last piece continues above it "
     f"(second gear settles near 14300 rpm). The corrected model has a rev limiter.\n"
     f"- Table 3 splits the rolling resistance as 0.01 N_r + 0.01 N_f while the motion equation uses 0.02 m g; "
-    f"the published wheelie threshold is {wheelie_threshold(s, consistent_loads=False):.0f} N, the consistent "
-    f"one {wheelie_threshold(s):.0f} N.\n"
+    f"the published wheelie threshold (Table 4, Table 5's machine) is "
+    f"{wheelie_threshold(s, consistent_loads=False, variant='published'):.0f} N, the corrected one "
+    f"{wheelie_threshold(s):.0f} N (f_w in the moment balance, the consistent machine below).\n"
     f"- F = P/V is singular at the start: fixed-step integration at 0.01 s shifts the results by seconds and "
     f"hides the wheelie. motodyn integrates adaptively and tests that tighter tolerances change nothing.")
+
+st.subheader("One machine")
+mp = mass_properties(s)
+q = s.published
+st.markdown(
+    "The thesis describes its motorcycle twice, and the two descriptions disagree: chapter 1 (Table 5) is one "
+    "260 kg body with its centre of gravity 0.461 m high on a 0.316 m rolling radius; chapter 2 (Table 9, "
+    "Sharp's 1971 standard machine) is a 217.5 kg rear frame with rider and a 30.7 kg front assembly, the rear "
+    "frame's centre 0.616 m high, on 0.305 m wheels; the 180/55 ZR17 tyre code gives a third radius, "
+    "0.3149 m. The as-published models keep each chapter's numbers, so the thesis's figures reproduce; every "
+    "corrected model uses one consistent machine, derived from the bodies and the tyre codes.")
+page.table(pd.DataFrame({
+    "as published: chapter 1 (Table 5)": [f"{q.mass:.1f} kg", f"{q.cg_height:.3f} m", f"{q.cg_from_rear:.3f} m",
+                                          f"{q.rear_rolling_radius:.4f} m", "not used"],
+    "as published: chapter 2 (Table 9)": [f"{s.chassis.rear_mass:.1f} kg (rear assembly only)",
+                                          f"{s.chassis.rear_cg_height:.3f} m (rear assembly)",
+                                          f"{s.chassis.rear_cg_from_rear:.3f} m (rear assembly)", "not used",
+                                          f"{q.front_wheel_radius:.4f} m"],
+    "corrected: the consistent machine": [f"{mp.mass:.1f} kg", f"{mp.cg_height:.3f} m", f"{mp.cg_from_rear:.3f} m",
+                                          f"{mp.rear_wheel_radius:.4f} m ({s.tyres.rear})",
+                                          f"{mp.front_wheel_radius:.4f} m ({s.tyres.front})"],
+}, index=["mass with rider", "centre of gravity height", "centre of gravity ahead of the rear contact",
+          "rear wheel radius", "front wheel radius"]))
+st.caption("Setup A's values. The consistent machine's centre of gravity is the mass-weighted mean of the rear "
+           "frame's and the front assembly's (docs/MODEL.md 7).")
