@@ -37,7 +37,7 @@ def published_top_speed(setup: Setup, gear: int) -> float:
     setup : Setup
         Its Table 5 values (``setup.published``), engine and transmission.
     gear : int
-        1-based.
+        1-based. [-]
 
     Returns
     -------
@@ -85,7 +85,7 @@ def simulate_published(setup: Setup, gear: int, *, duration: float = 30.0, time_
     ----------
     setup : Setup
     gear : int
-        Selected gear, 1-based (Table 2's "(39/15)_Gear" is a typo for this gear's ratio).
+        Selected gear, 1-based (Table 2's "(39/15)_Gear" is a typo for this gear's ratio). [-]
     duration : float, default 30
         Stop time of the thesis (1.7). [s]
     time_step : float, default 0.01

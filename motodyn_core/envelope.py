@@ -592,7 +592,7 @@ def gg_envelope(setup: Setup, speed, n: int = 181, options: EnvelopeOptions | No
     speed : float or array_like, shape (m,)
         Forward speeds. [m/s]
     n : int
-        Points of the closed boundary, 8 to 4001.
+        Points of the closed boundary, 8 to 4001. [-]
     options : EnvelopeOptions, optional
 
     Returns

@@ -498,7 +498,7 @@ def lap(setup: Setup, track: Track, options: LapOptions | None = None, *, sector
         station n is station 0.
     options : LapOptions, optional
     sectors : int
-        Number of sectors, equal distances (:func:`motodyn_core.tracks.sector_bounds`), 1 to 20.
+        Number of sectors, equal distances (:func:`motodyn_core.tracks.sector_bounds`), 1 to 20. [-]
 
     Returns
     -------
@@ -589,7 +589,7 @@ def lap_times_for_sprockets(setup: Setup, track, fronts, rears, options: LapOpti
     track : tracks.Track
         As :func:`lap`.
     fronts, rears : array_like of int, shape (nf,) and (nr,)
-        Tooth counts within the transmission's ranges (8-30 front, 20-80 rear).
+        Tooth counts within the transmission's ranges (8-30 front, 20-80 rear). [teeth]
     options : LapOptions, optional
 
     Returns

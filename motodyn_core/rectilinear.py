@@ -39,7 +39,7 @@ def simulate(setup: Setup, variant: str, *, gear: int | None = None,
         ``"published"`` or ``"corrected"``.
     gear : int, optional
         Published: the one gear (default 1). Corrected: the start gear; given with ``options``
-        it must equal ``options.start_gear`` (or the run would silently ignore one of them).
+        it must equal ``options.start_gear`` (or the run would silently ignore one of them). [-]
     options : AccelerationOptions, optional
         Corrected: the model's options. Published: only its duration and time step are used.
 

@@ -288,7 +288,13 @@ class Transmission(_Params):
         return self.rear_sprocket / self.front_sprocket
 
     def overall_ratio(self, gear: int) -> float:
-        """Engine revolutions per rear-wheel revolution in ``gear`` (1-based). [-]"""
+        """Engine revolutions per rear-wheel revolution in ``gear``. [-]
+
+        Parameters
+        ----------
+        gear : int
+            The gear, 1-based. [-]
+        """
         if not 1 <= gear <= len(self.gears):
             raise ValidationError(f"gear = {gear!r} does not exist: allowed 1 to {len(self.gears)}",
                                   field="gear", value=gear, allowed=f"1 to {len(self.gears)}")
@@ -470,6 +476,11 @@ def migrate_setup_dict(data: Any) -> Any:
 
     Anything that is not a version-1 document of that shape is returned unchanged, for
     :meth:`Setup.from_dict` to reject with its reason.
+
+    Parameters
+    ----------
+    data : object
+        A parsed setup document (normally a dict).
     """
     if not isinstance(data, dict) or "version" in data:
         if isinstance(data, dict) and data.get("version") not in (None, SETUP_VERSION):
@@ -509,7 +520,13 @@ def setup_from_json(text: str | bytes) -> Setup:
     Rejects, with a :class:`ValidationError` that says why: documents over
     :data:`MAX_JSON_BYTES`, bytes that are not UTF-8, malformed JSON, ``NaN`` or
     ``Infinity`` literals, deep nesting, wrong types, unknown or missing keys,
-    and every value out of range. Nothing in the document is evaluated.
+    and every value out of range. Nothing in the document is evaluated. Documents of an
+    earlier version are migrated (:func:`migrate_setup_dict`).
+
+    Parameters
+    ----------
+    text : str or bytes
+        The JSON document (bytes must be UTF-8).
     """
     if isinstance(text, (bytes, bytearray)):
         if len(text) > MAX_JSON_BYTES:
@@ -540,5 +557,12 @@ def setup_from_json(text: str | bytes) -> Setup:
 
 
 def setup_to_json(setup: Setup, *, indent: int | None = 2) -> str:
-    """Serialise a setup; floats are written with full precision, so the trip is exact."""
+    """Serialise a setup; floats are written with full precision, so the trip is exact.
+
+    Parameters
+    ----------
+    setup : Setup
+    indent : int or None
+        JSON indentation, None for one line. [characters]
+    """
     return json.dumps(setup.to_dict(), indent=indent, allow_nan=False)

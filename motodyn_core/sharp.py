@@ -381,7 +381,7 @@ def critical_speeds(params: SharpParameters, speed_min: float = 0.5, speed_max: 
     speed_min, speed_max : float
         The speed range searched, 0 < speed_min < speed_max <= 1000. [m/s]
     grid : int
-        Bracketing intervals (10 to 1e5).
+        Bracketing intervals (10 to 1e5). [-]
 
     Returns
     -------

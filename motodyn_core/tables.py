@@ -20,7 +20,12 @@ __all__ = ["acceleration_columns", "turning_columns", "gearing_columns", "metric
 
 
 def acceleration_columns(run: AccelerationRun) -> dict:
-    """Time series of a run, the graphic.m outputs first."""
+    """Time series of a run, the graphic.m outputs first.
+
+    Parameters
+    ----------
+    run : AccelerationRun
+    """
     return {
         "time_s": run.time,
         "speed_kmh": run.speed / KMH,
@@ -38,7 +43,12 @@ def acceleration_columns(run: AccelerationRun) -> dict:
 
 
 def turning_columns(res: TurningResult) -> dict:
-    """One row per (roll, steer) point, flattened in C order."""
+    """One row per (roll, steer) point, flattened in C order.
+
+    Parameters
+    ----------
+    res : TurningResult
+    """
     deg = 180.0 / math.pi
 
     def flat(x):
@@ -76,7 +86,12 @@ def turning_columns(res: TurningResult) -> dict:
 
 
 def gearing_columns(table: GearingTable) -> dict:
-    """The per-gear table."""
+    """The per-gear table.
+
+    Parameters
+    ----------
+    table : GearingTable
+    """
     return {
         "gear": table.gear,
         "gear_ratio": table.gear_ratio,
@@ -92,7 +107,12 @@ def gearing_columns(table: GearingTable) -> dict:
 
 
 def metrics_record(m: Metrics) -> dict:
-    """Metrics in display units; None where a figure was not reached."""
+    """Metrics in display units; None where a figure was not reached.
+
+    Parameters
+    ----------
+    m : Metrics
+    """
     def kmh(x):
         return None if x is None else x / KMH
 
@@ -123,7 +143,13 @@ def _cells(values: np.ndarray) -> list[str]:
 
 
 def to_csv(columns: dict) -> str:
-    """CSV text of equal-length columns; deterministic to the byte for the same input."""
+    """CSV text of equal-length columns; deterministic to the byte for the same input.
+
+    Parameters
+    ----------
+    columns : dict of array_like
+        Equal-length columns, by name. [units as the names say]
+    """
     names = list(columns)
     data = [_cells(np.asarray(columns[n])) for n in names]
     n = {len(d) for d in data}

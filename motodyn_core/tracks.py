@@ -789,7 +789,7 @@ def sector_bounds(track: Track, n: int = 3) -> np.ndarray:
     track : Track
         The line.
     n : int
-        Number of sectors, 1 to 20.
+        Number of sectors, 1 to 20. [-]
 
     Returns
     -------

@@ -437,7 +437,7 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     tol : float
         Convergence bound on both tyre-law residuals, relative to m g. [-]
     max_iter : int
-        Newton iterations at most.
+        Newton iterations at most. [-]
 
     Returns
     -------
@@ -631,7 +631,18 @@ def turn_reference(setup: Setup, roll: float, steer: float) -> TurningResult:
 
 
 def turn(setup: Setup, roll, steer, variant: str) -> TurningResult:
-    """Either variant, checked by name so the two cannot be mixed silently."""
+    """Either variant, checked by name so the two cannot be mixed silently.
+
+    Parameters
+    ----------
+    setup : Setup
+    roll : array_like
+        Roll angle phi. [rad]
+    steer : array_like
+        Steering angle delta. [rad]
+    variant : str
+        ``"published"`` (:func:`turn_published`) or ``"corrected"`` (:func:`turn_corrected`).
+    """
     if variant == "published":
         return turn_published(setup, roll, steer)
     if variant == "corrected":
@@ -676,6 +687,15 @@ def combined_cg_offset(mass, rider_mass, rider_offset):
     towards the inside of the turn: hanging off, Figure 28 C-D; negative: leaning
     out, 28 B); ``mass`` is motorcycle plus rider, whose centre is in the plane
     when the rider sits upright (28 A).
+
+    Parameters
+    ----------
+    mass : array_like
+        Motorcycle with rider. [kg]
+    rider_mass : array_like
+        The rider alone, below ``mass``. [kg]
+    rider_offset : array_like
+        The rider's centre out of the plane, positive inwards, within 1 m. [m]
     """
     m = np.asarray(mass, dtype=float)
     mr = np.asarray(rider_mass, dtype=float)

@@ -139,6 +139,11 @@ def parse_tyre_code(code: str) -> TyreSize:
     ``180/55 ZR17``, ``180/55R17``, ``120/70 ZR 17 58W``, ``130/90-16 67H``, and the
     three numbers tire.m asks for, ``180 55 17`` or ``[180 55 17]``.
 
+    Parameters
+    ----------
+    code : str
+        The size code (width mm / aspect % - rim inch).
+
     Raises
     ------
     ValidationError

@@ -485,7 +485,7 @@ def critical_speeds(params: BenchmarkParameters, speed_max: float = 10.0, *,
     speed_max : float
         Top of the speed range searched. [m/s]
     grid : int
-        Number of bracketing intervals in (0, speed_max].
+        Number of bracketing intervals in (0, speed_max]. [-]
 
     Returns
     -------
