@@ -40,6 +40,14 @@ def _capture_downloads():
     MediaFileManager.add_deferred = original_deferred
 
 
+def pytest_collection_modifyitems(items):
+    """Mark every test of the real-browser modules ``browser`` (select with -m browser / -m "not browser")."""
+    for item in items:
+        name = item.path.name
+        if name.startswith("test_browser") or name == "test_bench.py":
+            item.add_marker(pytest.mark.browser)
+
+
 def app(page: str = "app.py"):
     """An AppTest of a page file (or the entry point), run once."""
     from streamlit.testing.v1 import AppTest
