@@ -48,6 +48,20 @@ def pytest_collection_modifyitems(items):
             item.add_marker(pytest.mark.browser)
 
 
+@pytest.fixture(scope="module")
+def browser():
+    """A Streamlit server of the app and Debian's headless Chromium, one pair per test module: (url, browser)."""
+    from playwright.sync_api import sync_playwright
+
+    from tests.browser import ARTIFACTS, launch, streamlit_server
+
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    with streamlit_server() as (url, _), sync_playwright() as p:
+        b = launch(p)
+        yield url, b
+        b.close()
+
+
 def app(page: str = "app.py"):
     """An AppTest of a page file (or the entry point), run once."""
     from streamlit.testing.v1 import AppTest

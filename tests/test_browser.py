@@ -9,21 +9,11 @@ import pytest
 
 from motodyn_core import ducati_848, setup_to_json
 from motodyn_ui.state import encode_setup
-from tests.browser import ARTIFACTS, chart_data, launch, open_page, press_and_wait, settle, slider, streamlit_server
+from tests.browser import ARTIFACTS, chart_data, open_page, press_and_wait, settle, slider, streamlit_server
 
 PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 1), ("gearing", "gearing", 2),
          ("cornering", "cornering", 4), ("setups", "setups", 0), ("errata", "errata", 1)]
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    with streamlit_server() as (url, _), sync_playwright() as p:
-        b = launch(p)
-        yield url, b
-        b.close()
 
 
 @pytest.fixture

@@ -5,19 +5,9 @@ Screenshots at 1440, 800 and 390 px go to artifacts/screenshots/ (looked at by w
 
 import pytest
 
-from tests.browser import ARTIFACTS, launch, open_page, settle, slider, streamlit_server
+from tests.browser import ARTIFACTS, open_page, settle, slider
 
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    with streamlit_server() as (url, _), sync_playwright() as p:
-        b = launch(p)
-        yield url, b
-        b.close()
 
 
 def _page(browser, width=1500, height=1100):

@@ -219,7 +219,7 @@ def reference_solve(setup, phi, delta, guess):
 def independent_guess(setup, phi, delta):
     """A point-mass start: no sideslip, the kinematic radius, V^2 = g R tan(phi), static loads."""
     mc = Machine(setup, phi, delta)
-    m, g, p = mc.mass, setup.vehicle.gravity, setup.vehicle.wheelbase
+    g, p = setup.vehicle.gravity, setup.vehicle.wheelbase
     rad = p / math.tan(mc.kinematic_steer)
     om = math.sqrt(g * math.tan(phi) / rad)
     nf = mc.centre[0] / p
