@@ -199,8 +199,9 @@ def test_b_minus_a_view():
     dist = fig["data"][0]
     assert np.interp(402.336, np.asarray(dist["x"], dtype=float), np.asarray(dist["y"], dtype=float)) == pytest.approx(b.time_quarter_mile - a.time_quarter_mile,
                                                                      abs=0.01)
+    # B was edited by its slider, and says so in its name (and so in the export's file name).
     assert fig["layout"]["meta"]["filename"] == ("motodyn_acceleration-b-minus-a_corrected_ducati-848-thesis"
-                                                 "_vs_ducati-848-thesis")
+                                                 "_vs_ducati-848-thesis-edited")
 
 
 @pytest.mark.parametrize("variant", ["corrected", "published"])
