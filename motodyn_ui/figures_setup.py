@@ -7,18 +7,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from motodyn_core.rectilinear import engine_power
+from motodyn_core.driveline import engine_power, power_curve_end
 from motodyn_core.setup import CV, RPM, Engine
 
 #: Lowest engine speed the torque is drawn from: torque P / omega has no meaning at 0 rpm. [rpm]
 TORQUE_FROM_RPM = 1000.0
 #: What the models do above the curve's last point, in the words the page shows.
-ABOVE_LAST_POINT = ("Above the curve's last point the last segment continues (as published); the corrected "
-                    "model cuts at the rev limit.")
+ABOVE_LAST_POINT = ("The curve must reach the rev limit: the corrected models run the engine only up to it. "
+                    "Above the last point only the as-published model (no rev limiter) runs the engine, along "
+                    "the last segment continued down to zero power (dashed; the thesis's second gear settles "
+                    "near 14300 rpm there); where the last segment does not fall, that run is refused.")
 
 
 def power_curve_figure(engine: Engine, title: str = "Full-throttle power and torque") -> dict:
-    """Power [CV] and torque [N m] against engine speed [rpm], the part above the last point dashed.
+    """Power [CV] and torque [N m] against engine speed [rpm], the as-published continuation dashed.
 
     Parameters
     ----------
@@ -31,14 +33,17 @@ def power_curve_figure(engine: Engine, title: str = "Full-throttle power and tor
     -------
     dict
         A Plotly figure dict: power on the left axis, torque on the right one, the rev limit as
-        a vertical line. Between the last breakpoint and the rev limit, where the models
-        extrapolate (:func:`motodyn_core.rectilinear.engine_power`), the lines are dashed.
+        a vertical line. Above the last breakpoint, where only the as-published model runs the
+        engine, its continuation of the last segment down to zero power
+        (:func:`motodyn_core.driveline.power_curve_end`) is dashed; nothing is drawn there when
+        the last segment does not fall.
     """
     speeds, powers = np.asarray(engine.speeds), np.asarray(engine.powers)
     last, limit = speeds[-1], engine.rev_limit
-    top = max(last, limit)
+    end = power_curve_end(engine)
+    top = max(last, limit, end if np.isfinite(end) else last)
     inside = np.union1d(np.linspace(speeds[0], last, 200), speeds)   # the breakpoints exactly
-    beyond = np.linspace(last, top, 50) if limit > last else np.empty(0)
+    beyond = np.linspace(last, end, 50) if np.isfinite(end) and end > last else np.empty(0)
 
     def torque(w):
         w = w[w >= TORQUE_FROM_RPM * RPM]
@@ -53,12 +58,12 @@ def power_curve_figure(engine: Engine, title: str = "Full-throttle power and tor
                      hovertemplate="%{x:.0f} rpm: %{y:.1f} N m<extra></extra>"))
     if beyond.size:
         data.append(dict(type="scatter", x=beyond / RPM, y=engine_power(engine, beyond) / CV, mode="lines",
-                         name="above the last point (extrapolated)", line=dict(power_line, dash="dash"),
-                         hovertemplate="%{x:.0f} rpm: %{y:.1f} CV (extrapolated)<extra></extra>"))
+                         name="as published above the last point", line=dict(power_line, dash="dash"),
+                         hovertemplate="%{x:.0f} rpm: %{y:.1f} CV (as published)<extra></extra>"))
         bx, by = torque(beyond)
         data.append(dict(type="scatter", x=bx, y=by, mode="lines", yaxis="y2", showlegend=False,
                          line=dict(torque_line, dash="dash"),
-                         hovertemplate="%{x:.0f} rpm: %{y:.1f} N m (extrapolated)<extra></extra>"))
+                         hovertemplate="%{x:.0f} rpm: %{y:.1f} N m (as published)<extra></extra>"))
     layout = dict(
         title=dict(text=title, font=dict(size=14)), height=340, hovermode="closest",
         margin=dict(l=55, r=60, t=50, b=90),

@@ -15,7 +15,7 @@ page.header("Setups A and B", "Edit every value of either setup, then apply. A c
                               "a rejected one leaves the setup as it was, and the form shows the setup's values "
                               "again. The page's address always carries both setups.")
 
-STABILITY = " Used by the stability model (coming); no page uses it yet."
+STABILITY = " Read by the stability model (Sharp 1971, the Stability page) only; the steady-state models do not use it."
 
 
 @dataclasses.dataclass(frozen=True)

@@ -103,18 +103,22 @@ def test_sections_carry_rider_names_and_units_without_markup():
     # Markdown eats '*' and '_'-wrapped words, '^' is no unit a rider reads.
     assert not any("*" in lab or "^" in lab for lab in labels)
     help_ = {t.key: t.help for t in at.text_input}
-    assert "stability model (coming)" in help_["set_A.chassis.steering_damping"]
+    assert "Read by the stability model (Sharp 1971" in help_["set_A.chassis.steering_damping"]
     assert "stability model" not in help_["set_A.chassis.rear_mass"]
 
 
 def test_every_editable_field_is_read_by_a_model():
-    """A field the form offers is used by a model in motodyn_core, or labelled as the stability model's."""
+    """Every field the form offers is read by a model in motodyn_core; one that only the stability model
+    reads says so."""
     import dataclasses
     import pathlib
     import re
     from tests.conftest import ROOT
-    sources = "".join(pathlib.Path(ROOT, "motodyn_core", f).read_text()
-                      for f in ("rectilinear.py", "turning.py", "gearing.py", "machine.py"))
+    core = pathlib.Path(ROOT, "motodyn_core")
+    models = [p for p in core.glob("*.py") if p.name not in ("setup.py", "presets.py", "cli.py", "tables.py",
+                                                            "sharp.py", "_sharp_generated.py")]
+    sources = "".join(p.read_text() for p in models)
+    stability = (core / "sharp.py").read_text()
     at = app("pages/setups.py")
     offered = {t.key.removeprefix("set_A."): t for t in at.text_input if t.key.startswith("set_A.")}
     s = ducati_848()
@@ -123,10 +127,12 @@ def test_every_editable_field_is_read_by_a_model():
     assert numeric <= set(offered)                     # every setup number is shown
     for path in numeric:
         name = path.split(".")[1]
-        used = re.search(rf"\.{name}\b", sources) is not None
-        if not used or name in ("front_roll_inertia", "front_yaw_inertia", "rear_yaw_inertia"):
-            # Only machine.py's whole-machine inertias read these, and no model reads those yet.
-            assert "stability model (coming)" in offered[path].help, path
+        steady = re.search(rf"\.{name}\b", sources) is not None
+        if name in ("front_roll_inertia", "front_yaw_inertia", "rear_yaw_inertia"):
+            steady = False     # read by machine.py's whole-machine inertias, which only the stability model uses
+        if not steady:
+            assert re.search(rf"\.{name}\b", stability), path
+            assert "stability model" in offered[path].help, path
 
 
 def test_derived_machine_figures_are_shown_read_only():
@@ -152,16 +158,18 @@ def test_power_and_torque_curve_is_drawn_and_the_rule_above_it_said():
     # 140 CV at 10000 rpm: 140 * 735.5 W / (10000 * 2 pi / 60 rad/s) = 98.3 N m
     x = np.asarray(fig["data"][1]["x"])
     assert np.interp(10000, x, torque) == pytest.approx(98.33, abs=0.01)
-    assert any("the last segment continues (as published); the corrected model cuts at the rev limit" in c.value
+    assert any("The curve must reach the rev limit" in c.value and "only the as-published model" in c.value
                for c in at.caption)
-    # A curve ending below the rev limit: the continued segment is drawn dashed up to 11000 rpm.
+    # Above 11000 rpm the as-published model continues Table 1's last piece, 340 - 0.02 rpm CV, to zero at 17000.
+    ext = [t for t in fig["data"] if t.get("name") == "as published above the last point"]
+    assert ext and ext[0]["line"]["dash"] == "dash"
+    assert np.asarray(ext[0]["x"])[[0, -1]] == pytest.approx([11000, 17000])
+    assert np.asarray(ext[0]["y"])[[0, -1]] == pytest.approx([120, 0], abs=1e-9)
+    # A curve ending below the rev limit is refused, in rpm, and the setup kept.
     at.text_input(key="set_A.engine.curve").set_value("0:10, 5000:50")
     apply(at)
-    fig = chart(at, "set_curve_A")
-    ext = [t for t in fig["data"] if t.get("name") == "above the last point (extrapolated)"]
-    assert ext and ext[0]["line"]["dash"] == "dash"
-    assert np.asarray(ext[0]["x"])[-1] == pytest.approx(11000)
-    assert np.asarray(ext[0]["y"])[-1] == pytest.approx(50 + 40 / 5000 * 6000)    # 98 CV
+    assert "rev limit" in errors(at) and "rpm" in errors(at)
+    assert at.session_state["setup_A"] == ducati_848()
 
 
 def test_a_and_b_downloads_never_share_a_file_name(monkeypatch):
