@@ -25,6 +25,9 @@ from .setup import RPM, Setup, setup_from_json, setup_to_json
 from .turning import turn
 from .tyre import parse_tyre_code
 from . import tracks as _tracks
+from . import sharp as _sharp
+from . import stability as _stab
+from . import whipple as _whipple
 
 
 class _Parser(argparse.ArgumentParser):
@@ -158,6 +161,81 @@ def _cmd_tracks(args) -> str:
     return json.dumps(rows, indent=2)
 
 
+#: Machines of the stability models: the motorcycle built from the setup (Sharp 1971) and the
+#: Whipple-Carvallo benchmark bicycle (Meijaard et al. 2007), which has no setup.
+STABILITY_PRESETS = ("ducati-848", "benchmark-bicycle")
+#: Most speeds one stability call prints (8 rows each for the motorcycle).
+_MAX_SPEEDS = 20_000
+#: Most samples of one response.
+_MAX_SAMPLES = 1_000_000
+
+
+def _stability_machine(args):
+    """("motorcycle" or "bicycle", model parameters, a name for the output)."""
+    if args.preset == "benchmark-bicycle":
+        return "bicycle", _whipple.BENCHMARK, "benchmark bicycle (Meijaard et al. 2007)"
+    setup = _load_setup(args.setup)
+    try:
+        return "motorcycle", _sharp.from_setup(setup), setup.name
+    except ValidationError as exc:
+        raise ValidationError(f"setup {setup.name!r} cannot be used by the motorcycle model: {exc}") from None
+
+
+def _stability_speeds(args, kind: str) -> np.ndarray:
+    if args.speeds is None:
+        if not args.critical:
+            raise ValidationError("stability: --speeds START:STOP:STEP is required (or --critical)")
+        return np.linspace(0.5, 100.0, 400) if kind == "motorcycle" else np.linspace(0.0, 10.0, 401)
+    speeds = _float_list(args.speeds, "speeds")
+    if speeds.size > _MAX_SPEEDS:
+        raise ValidationError(f"--speeds {args.speeds}: {speeds.size} speeds; allowed at most {_MAX_SPEEDS}")
+    return speeds
+
+
+def _cmd_stability(args) -> str:
+    kind, params, name = _stability_machine(args)
+    speeds = _stability_speeds(args, kind)
+    model = _sharp if kind == "motorcycle" else _whipple
+    modes = model.modes(params, speeds)
+    if not args.critical:
+        return tables.to_csv(tables.stability_columns(modes)).rstrip("\n")
+    lo, hi = float(speeds.min()), float(speeds.max())
+    if not hi > lo:
+        raise ValidationError(f"--speeds {args.speeds}: --critical needs a range, START < STOP")
+    if kind == "motorcycle":
+        c = _sharp.critical_speeds(params, lo, hi, grid=int(min(max(speeds.size - 1, 100), 10**5)))
+        crit, extra = {"weave": c.weave, "capsize": c.capsize, "wobble": c.wobble}, {}
+    else:
+        c = _whipple.critical_speeds(params, hi, grid=max(2000, speeds.size))
+
+        def inside(v):
+            return v if v is not None and v >= lo else None
+
+        crit = {"weave": inside(c.weave), "capsize": inside(c.capsize), "wobble": None}
+        extra = {"weave_birth_speed_ms": inside(c.weave_birth)}
+    rec = {"machine": kind, "setup": name, **tables.stability_record(modes, crit), **extra}
+    return json.dumps(rec, indent=2)
+
+
+def _cmd_response(args) -> str:
+    kind, params, _ = _stability_machine(args)
+    time = _stab.time_grid(args.time, args.time_step)
+    if time.size > _MAX_SAMPLES:
+        raise ValidationError(f"--time {args.time} / --time-step {args.time_step}: {time.size} samples; "
+                              f"allowed at most {_MAX_SAMPLES}")
+    torque = _stab.pulse(time, args.torque, args.duration, start=args.start)
+    model = _sharp if kind == "motorcycle" else _whipple
+    res = model.steer_torque_response(params, args.speed, torque, time)
+    return tables.to_csv(tables.response_columns(res)).rstrip("\n")
+
+
+def _machine_flags(p) -> None:
+    m = p.add_mutually_exclusive_group()
+    m.add_argument("--setup", metavar="FILE", help="the motorcycle of a setup file (Sharp 1971 model)")
+    m.add_argument("--preset", choices=STABILITY_PRESETS, default="ducati-848",
+                   help="ducati-848 (the motorcycle, default) or benchmark-bicycle (Whipple model)")
+
+
 def _bool_flag(p, name: str, dest: str, help_on: str) -> None:
     p.add_argument(f"--{name}", dest=dest, action="store_true", default=None, help=help_on)
     p.add_argument(f"--no-{name}", dest=dest, action="store_false", default=None)
@@ -211,6 +289,23 @@ def build_parser() -> argparse.ArgumentParser:
     k = sub.add_parser("tracks", help="shipped circuits (or --file, a user's CSV) as JSON")
     k.add_argument("--file", metavar="FILE", help="validate a track CSV (x_m, y_m), print its summary")
     k.set_defaults(func=_cmd_tracks)
+
+    st = sub.add_parser("stability", help="eigenvalues and modes against speed as CSV (or --critical JSON)")
+    st.add_argument("--speeds", metavar="START:STOP:STEP", help="forward speeds [m/s]: list or start:stop:step")
+    st.add_argument("--critical", action="store_true",
+                    help="weave, capsize and wobble speeds in the --speeds range as JSON")
+    _machine_flags(st)
+    st.set_defaults(func=_cmd_stability)
+
+    rs = sub.add_parser("response", help="response to a steering-torque pulse as CSV")
+    rs.add_argument("--speed", type=float, required=True, help="forward speed [m/s]")
+    rs.add_argument("--torque", type=float, required=True, help="pulse amplitude, positive turns the bar right [N m]")
+    rs.add_argument("--duration", type=float, required=True, help="pulse duration [s]")
+    rs.add_argument("--start", type=float, default=0.0, help="pulse start [s]")
+    rs.add_argument("--time", type=float, default=5.0, help="simulated time [s]")
+    rs.add_argument("--time-step", type=float, default=0.001, help="output interval [s]")
+    _machine_flags(rs)
+    rs.set_defaults(func=_cmd_response)
     return p
 
 

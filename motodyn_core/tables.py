@@ -16,7 +16,7 @@ from .setup import RPM
 from .turning import TurningResult
 
 __all__ = ["acceleration_columns", "turning_columns", "gearing_columns", "metrics_record",
-           "to_csv", "KMH"]
+           "stability_columns", "stability_record", "response_columns", "to_csv", "KMH"]
 
 #: One km/h in m/s.
 KMH = 1.0 / 3.6
@@ -112,6 +112,112 @@ def metrics_record(m: Metrics) -> dict:
         "quarter_mile_s": m.time_quarter_mile,
         "quarter_mile_trap_kmh": kmh(m.trap_speed_quarter_mile),
         "wheelie_time_s": m.wheelie_time,
+    }
+
+
+def stability_columns(modes) -> dict:
+    """One row per speed and eigenvalue, speeds ascending, each speed's eigenvalues as sorted.
+
+    Parameters
+    ----------
+    modes : motodyn_core.stability.Modes
+        Labelled modes of a model (:func:`motodyn_core.sharp.modes`,
+        :func:`motodyn_core.whipple.modes`).
+    """
+    w = np.asarray(modes.eigenvalues)
+    n, k = w.shape
+    speed = np.repeat(np.asarray(modes.speeds, dtype=float), k)
+    return {
+        "speed_ms": speed,
+        "mode": np.ravel(modes.labels),
+        "real_1s": w.real.ravel(),
+        "imag_rads": w.imag.ravel(),
+        "frequency_hz": np.ravel(modes.frequency_hz),
+        "damping_ratio": np.ravel(modes.damping_ratio),
+        "speed_kmh": speed / KMH,
+    }
+
+
+def _least_damping(modes, name: str, *, after_best: bool) -> tuple:
+    """(least damping ratio, its speed [m/s]) of an oscillatory mode, (None, None) if never a pair.
+
+    With ``after_best`` only the speeds from the mode's best damping upwards count: the weave is
+    unstable at walking pace, becomes stable at the weave speed and loses damping again at high
+    speed, which is the figure that matters.
+    """
+    if name not in [r.name for r in modes.rules.rules]:
+        return None, None
+    track = modes.mode(name)
+    if not track.present.any():
+        return None, None
+    zeta = np.where(track.present, track.damping_ratio, np.nan)
+    start = int(np.nanargmax(zeta)) if after_best else 0
+    i = start + int(np.nanargmin(zeta[start:]))
+    return float(zeta[i]), float(track.speeds[i])
+
+
+def stability_record(modes, critical: dict) -> dict:
+    """Critical speeds and the least damping of weave and wobble, None where none in the range.
+
+    Parameters
+    ----------
+    modes : motodyn_core.stability.Modes
+        Labelled modes on a speed grid; the damping figures are taken on that grid.
+    critical : dict
+        ``{"weave": v_w, "capsize": v_c, "wobble": v_wo}``, each a speed [m/s] or None (from
+        :func:`motodyn_core.sharp.critical_speeds` or :func:`motodyn_core.whipple.critical_speeds`).
+
+    Returns
+    -------
+    dict
+        ``*_speed_ms`` and ``*_speed_kmh`` for weave (becomes stable), capsize and wobble (become
+        unstable); ``weave_best_damping_ratio`` and its speed; ``weave_least_damping_ratio``, the
+        least damping ratio above the speed of the best; ``wobble_least_damping_ratio``; each
+        damping figure with its ``..._speed_kmh``.
+    """
+    def kmh(x):
+        return None if x is None else x / KMH
+
+    rec = {}
+    for name in ("weave", "capsize", "wobble"):
+        v = critical.get(name)
+        rec[f"{name}_speed_ms"] = None if v is None else float(v)
+    for name in ("weave", "capsize", "wobble"):
+        rec[f"{name}_speed_kmh"] = kmh(rec[f"{name}_speed_ms"])
+    best = (None, None)
+    if "weave" in [r.name for r in modes.rules.rules] and modes.mode("weave").present.any():
+        track = modes.mode("weave")
+        zeta = np.where(track.present, track.damping_ratio, np.nan)
+        i = int(np.nanargmax(zeta))
+        best = (float(zeta[i]), float(track.speeds[i]))
+    rec["weave_best_damping_ratio"], rec["weave_best_damping_speed_kmh"] = best[0], kmh(best[1])
+    z, v = _least_damping(modes, "weave", after_best=True)
+    rec["weave_least_damping_ratio"], rec["weave_least_damping_speed_kmh"] = z, kmh(v)
+    z, v = _least_damping(modes, "wobble", after_best=False)
+    rec["wobble_least_damping_ratio"], rec["wobble_least_damping_speed_kmh"] = z, kmh(v)
+    lo, hi = float(modes.speeds[0]), float(modes.speeds[-1])
+    rec["range_min_speed_ms"], rec["range_max_speed_ms"] = lo, hi
+    return rec
+
+
+def response_columns(res) -> dict:
+    """Time series of a steering-torque response (:func:`motodyn_core.sharp.steer_torque_response`
+    or :func:`motodyn_core.whipple.steer_torque_response`).
+
+    ``lateral_m`` is the rear contact's lateral displacement from the line it started on, which
+    in the linear model is the path's ``y_m`` (x along that line, y to the right).
+    """
+    deg = 180.0 / math.pi
+    return {
+        "time_s": res.time,
+        "roll_deg": res.roll * deg,
+        "steer_deg": res.steer * deg,
+        "yaw_rate_rads": res.yaw_rate,
+        "lateral_m": res.y,
+        "x_m": res.x,
+        "y_m": res.y,
+        "steer_torque_Nm": res.steer_torque,
+        "yaw_deg": res.yaw * deg,
     }
 
 
