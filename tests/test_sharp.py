@@ -4,6 +4,8 @@ import dataclasses
 import importlib.util
 import math
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -226,19 +228,39 @@ def test_steady_turn_agrees_with_turn_corrected_on_the_shared_physics(speed):
     assert d_lin == pytest.approx(d, rel=0.05)
     assert r_lin == pytest.approx(radius, rel=0.01)
     # The torque is the small difference of moments near 2 N m (the front load's and the
-    # front side force's about the steering axis); the 1-kg front frame that turn_corrected
-    # leaves out of its front load moves those by 0.03 N m, hence 5 % or 0.01 N m.
+    # front side force's about the steering axis): 5 %, or 0.01 N m (0.5 % of those).
     assert t_lin == pytest.approx(torque, rel=0.05, abs=0.01)
 
 
-def test_steady_turn_of_the_full_machine_radius_agrees_steer_and_torque_do_not():
-    (d, radius, torque), (d_lin, r_lin, t_lin) = steady(ducati_848(), math.radians(1.5), 15.0)
-    assert r_lin == pytest.approx(radius, rel=0.02)
-    # The front frame's 30.7 kg that turn_corrected leaves out of its balance carry 14 % of
-    # the centripetal force: the linear model's steer angle is 1.8 times turn_corrected's and
-    # its torque 0.6 times (numbers in docs/model/motorcycle.md).
-    assert 1.5 < d_lin / d < 2.1
-    assert 0.4 < t_lin / torque < 0.8
+def test_steady_turn_radius_of_the_full_machine_agrees():
+    # With the whole machine and the preset's drag only the radius is a like-for-like
+    # comparison while turn_corrected balances the rear frame alone (docs/model/motorcycle.md).
+    for speed in (12.0, 15.0):
+        (_, radius, _), (_, r_lin, _) = steady(ducati_848(), math.radians(1.5), speed)
+        assert r_lin == pytest.approx(radius, rel=0.02)
+
+
+# ---------------------------------------------------------------- labels
+
+def test_every_named_mode_is_present_once_at_every_speed():
+    m = modes(SHARP_1971, np.linspace(0.2, 100.0, 500))
+    for name in ("weave", "wobble", "capsize"):
+        assert m.mode(name, real_pair=True).present.all(), name
+    counts = np.array([[np.sum(row == n) for n in ("weave", "wobble", "capsize")] for row in m.labels])
+    assert np.all(counts == [2, 2, 1])                 # a conjugate pair each, one real root
+    wob = m.mode("wobble")
+    assert np.all((wob.frequency_hz > 7.5) & (wob.frequency_hz < 12.0))
+    assert np.all(m.mode("weave").frequency_hz < 4.0)
+
+
+def test_wobble_moves_the_steer_weave_the_whole_machine():
+    m = modes(SHARP_1971, [30.0])
+    wob = stab.mode_shape(m, "wobble", reference="steer")
+    wea = stab.mode_shape(m, "weave", reference="steer")
+    share = dict(zip(wob.coordinates, wob.magnitude[0]))
+    assert share["steer"] > 5 * share["roll"]          # the front frame shakes about the axis
+    share = dict(zip(wea.coordinates, wea.magnitude[0]))
+    assert share["roll"] > 0.3 * share["steer"]         # roll and yaw take part in the weave
 
 
 # ---------------------------------------------------------------- countersteering
@@ -267,6 +289,13 @@ def test_committed_code_matches_a_fresh_derivation():
 
 
 # ---------------------------------------------------------------- bad input
+
+def test_runtime_needs_no_sympy():
+    code = "import sys, motodyn_core.sharp; print('sympy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=ROOT)
+    assert out.stdout.strip() == "False"
+
 
 @pytest.mark.parametrize("speed", [0.0, -1.0, float("nan"), float("inf"), [5.0, 0.0]])
 def test_bad_speed(speed):
