@@ -16,7 +16,7 @@ from .setup import RPM
 from .turning import TurningResult
 
 __all__ = ["acceleration_columns", "turning_columns", "gearing_columns", "metrics_record",
-           "stability_columns", "stability_record", "response_columns", "to_csv", "KMH"]
+           "stability_columns", "stability_record", "response_columns", "mode_shape_columns", "to_csv", "KMH"]
 
 #: One km/h in m/s.
 KMH = 1.0 / 3.6
@@ -219,6 +219,33 @@ def response_columns(res) -> dict:
         "steer_torque_Nm": res.steer_torque,
         "yaw_deg": res.yaw * deg,
     }
+
+
+def mode_shape_columns(shapes: dict) -> dict:
+    """One row per mode and coordinate: magnitude and phase of each mode's eigenvector.
+
+    Parameters
+    ----------
+    shapes : dict
+        {mode name: :class:`motodyn_core.stability.ModeShape`}, each at the same speeds.
+        Magnitudes are per unit of the reference coordinate ([m/rad] for lateral motion), phases
+        the lead over it; empty cells where the mode is absent.
+    """
+    cols = {k: [] for k in ("speed_ms", "mode", "coordinate", "unit", "reference", "magnitude",
+                            "phase_deg", "real_1s", "imag_rads")}
+    for name, sh in shapes.items():
+        n, c = np.shape(sh.magnitude)
+        for j, coord in enumerate(sh.coordinates):
+            cols["speed_ms"].append(np.asarray(sh.speeds, dtype=float))
+            cols["mode"].append(np.full(n, name))
+            cols["coordinate"].append(np.full(n, coord))
+            cols["unit"].append(np.full(n, sh.units[j]))
+            cols["reference"].append(np.asarray(sh.reference).astype(str))
+            cols["magnitude"].append(np.asarray(sh.magnitude[:, j], dtype=float))
+            cols["phase_deg"].append(np.asarray(sh.phase[:, j], dtype=float) * (180.0 / math.pi))
+            cols["real_1s"].append(np.asarray(sh.eigenvalue).real)
+            cols["imag_rads"].append(np.asarray(sh.eigenvalue).imag)
+    return {k: np.concatenate(v) if v else np.zeros(0) for k, v in cols.items()}
 
 
 def _cells(values: np.ndarray) -> list[str]:

@@ -1,0 +1,184 @@
+"""Stability: weave, wobble and capsize against speed, mode shapes, and the answer to a push on the bar."""
+
+import math
+
+import streamlit as st
+
+from motodyn_core.tables import KMH, mode_shape_columns, response_columns, stability_columns
+from motodyn_ui import cached_stability as cs
+from motodyn_ui import figures_stability as fs
+from motodyn_ui import page, state
+
+page.header("Stability", "Linear stability of the machine at constant speed: the Sharp 1971 motorcycle (8 states: "
+                         "lateral, yaw, roll, steer and the tyres' lagging side forces) built from setup A or B, or "
+                         "the Whipple-Carvallo benchmark bicycle (Meijaard et al. 2007) as a stability-only machine.")
+which = state.edit_target()
+k, v = state.kept, state.value
+deg = (lambda si: round(math.degrees(si), 2), math.radians)
+MACHINES = {"motorcycle": "Motorcycle: setups A and B", "bicycle": "Benchmark bicycle (no setup)"}
+#: Per machine: (widget range, default) of each speed slider [km/h], and the pulse amplitude [N m].
+LIMITS = {"motorcycle": dict(range=((2.0, 300.0), (5.0, 300.0)), shape=((5.0, 300.0), 100.0),
+                             resp=((10.0, 300.0), 60.0), torque=((-50.0, 50.0), 10.0, 1.0)),
+          "bicycle": dict(range=((0.0, 100.0), (0.0, 40.0)), shape=((0.0, 100.0), 18.0),
+                          resp=((1.0, 100.0), 18.0), torque=((-5.0, 5.0), 0.5, 0.1))}
+EXPLAIN = {
+    "weave": "**Weave** (about 0.5-4 Hz): the whole machine yaws and rolls from side to side, the steering "
+             "following, like a slow snake; unstable at walking pace, well damped at town speeds, poorly damped "
+             "again at high speed, where a rider feels it as a lazy, growing sway.",
+    "wobble": "**Wobble** (about 6-10 Hz, its frequency nearly constant with speed): the front assembly shakes "
+              "about the steering axis while the rest of the machine hardly moves; the steering damper, trail "
+              "and the front tyre's relaxation length decide its damping. Often confused with weave: wobble is "
+              "fast and in the handlebar, weave slow and in the whole machine.",
+    "capsize": "**Capsize** (a real root, no oscillation): a slow fall to one side, the machine leaning and "
+               "turning into the lean; at high speed mildly unstable, so slowly that the rider corrects it "
+               "without noticing.",
+    "castering": "**Castering** (a real root, fast and always stable): the front wheel lining up behind the "
+                 "steering axis like a shopping trolley's caster.",
+}
+
+machine = v("stab_machine", "motorcycle")
+bike = machine == "bicycle"
+lim = LIMITS[machine]
+pre = f"stab_{machine}"
+rng = v(f"{pre}_range", lim["range"][1])
+shape_kmh = v(f"{pre}_shape_speed", lim["shape"][1])
+resp_kmh = v(f"{pre}_resp_speed", lim["resp"][1])
+torque = v(f"{pre}_torque", lim["torque"][1])
+pulse = v("stab_pulse", 0.2)
+machines = {"bicycle": None} if bike else page.setups_in_view()
+
+
+def _label(lab: str) -> str:
+    return "Benchmark bicycle" if lab == "bicycle" else lab
+
+
+# Charts first (motodyn_ui.page): containers in the order shown, the charts drawn into them, controls last.
+top = st.container()
+locus_slot = st.container()
+st.subheader("Critical speeds and damping in 0-300 km/h")
+table_slot = st.container()
+sliders_slot = st.container()
+st.subheader("Mode shapes")
+shape_slot, shape_ctl = st.container(), st.container()
+st.subheader("Response to a push on the handlebar")
+resp_slot, resp_ctl = st.container(), st.container()
+
+lo, hi = (max(x * KMH, 0.0 if bike else 0.5) for x in rng)
+hi = max(hi, lo + 1.0)
+loci = page.compute_or_last(f"stab_locus_{machine}", lambda: {lab: cs.locus(s, lo, hi)
+                                                                 for lab, s in machines.items()}, "Root locus")
+records = page.compute_or_last(f"stab_summary_{machine}", lambda: {lab: cs.summary(s) for lab, s in machines.items()},
+                               "Critical speeds")
+if loci:
+    page.chart(fs.locus_figure({_label(a): m for a, m in loci.items()},
+                               {_label(a): r for a, r in (records or {}).items()}), key="stab_locus", where=locus_slot)
+shape_ms = max(shape_kmh * KMH, 0.0 if bike else 0.5)
+shapes = page.compute_or_last(f"stab_shapes_{machine}", lambda: {lab: cs.shapes(s, shape_ms)
+                                                                   for lab, s in machines.items()}, "Mode shapes")
+if shapes:
+    page.chart(fs.shape_figure({_label(a): sh for a, sh in shapes.items()},
+                               {_label(a): cs.wheelbase(s) for a, s in machines.items()}, shape_kmh),
+               key="stab_shapes", where=shape_slot)
+resp_ms = resp_kmh * KMH
+responses = page.compute_or_last(f"stab_resp_{machine}", lambda: {lab: cs.response(s, resp_ms, torque, pulse)
+                                                                   for lab, s in machines.items()}, "Response")
+if responses:
+    page.chart(fs.response_figure({_label(a): r for a, r in responses.items()}, pulse), key="stab_resp",
+               where=resp_slot)
+
+with top:
+    c1, c2 = st.columns([1, 2])
+    c1.radio("Machine", list(MACHINES), key="stab_machine", format_func=MACHINES.get)
+    c2.slider("Speed range (km/h)", *lim["range"][0], step=1.0, key=k(f"{pre}_range", lim["range"][1]))
+with locus_slot:
+    st.caption("Real part > 0: the mode grows (unstable); the green band is stable. Frequencies are the damped "
+               "ones. Grey dots are the other roots (the tyres' lagging side forces and the fast steer root; some "
+               "lie below the view: double-click the chart to see them all). Setup B is dashed, with open markers.")
+with table_slot:
+    if records:
+        rows = {"weave_speed_kmh": "weave becomes stable at (km/h)",
+                "capsize_speed_kmh": "capsize becomes unstable at (km/h)",
+                "wobble_speed_kmh": "wobble becomes unstable at (km/h)",
+                "weave_best_damping_ratio": "weave: best damping ratio",
+                "weave_best_damping_speed_kmh": "weave: best damping at (km/h)",
+                "weave_least_damping_ratio": "weave: least damping ratio above that speed",
+                "weave_least_damping_speed_kmh": "weave: least damping at (km/h)",
+                "wobble_least_damping_ratio": "wobble: least damping ratio",
+                "wobble_least_damping_speed_kmh": "wobble: least damping at (km/h)"}
+        if bike:
+            rows = {key: text for key, text in rows.items() if not key.startswith("wobble")}
+        table = page.compare_table({_label(a): {key: r[key] for key in rows} for a, r in records.items()}, rows)
+        page.table(table)
+        st.caption("Damping ratio: -real part / |eigenvalue| (1 for a decaying real root, 0 on the edge of "
+                   "stability, negative when growing). \"not reached\": no such speed in the range. "
+                   + ("The bicycle's range starts at 0 km/h." if bike else
+                      "The motorcycle's range starts at 1.8 km/h: its tyre lag divides by the speed."))
+with sliders_slot:
+    if bike:
+        st.info("The benchmark bicycle's 25 parameters are fixed (Meijaard et al. 2007, Table 1); the sliders "
+                "below edit the motorcycle's setups.")
+    st.markdown(f"**What matters for stability** (sliders edit setup {which})")
+    s1, s2, s3, s4 = st.columns(4)
+    with s1:
+        state.bound(st.slider, f"Caster angle, deg ({which})", "chassis.caster", key="stab_caster",
+                    to_ui=deg[0], to_si=deg[1], min_value=18.0, max_value=35.0, step=0.5, disabled=bike)
+        state.bound(st.slider, f"Trail, m ({which})", "chassis.trail", key="stab_trail",
+                    min_value=0.05, max_value=0.15, step=0.001, format="%.3f", disabled=bike)
+    with s2:
+        state.bound(st.slider, f"Steering damper, N m s/rad ({which})", "chassis.steering_damping",
+                    key="stab_damper", min_value=0.0, max_value=40.0, step=0.5, disabled=bike)
+        state.bound(st.slider, f"Rear CG ahead of the rear contact, m ({which})", "chassis.rear_cg_from_rear",
+                    key="stab_rear_cg", min_value=0.3, max_value=1.0, step=0.005, format="%.3f", disabled=bike)
+    with s3:
+        state.bound(st.slider, f"Front tyre relaxation length, m ({which})", "chassis.front_relaxation_length",
+                    key="stab_relax_f", min_value=0.05, max_value=0.6, step=0.01, disabled=bike)
+        state.bound(st.slider, f"Rear tyre relaxation length, m ({which})", "chassis.rear_relaxation_length",
+                    key="stab_relax_r", min_value=0.05, max_value=0.6, step=0.01, disabled=bike)
+    with s4:
+        state.bound(st.slider, f"Front frame mass, kg ({which})", "chassis.front_mass", key="stab_front_mass",
+                    min_value=10.0, max_value=60.0, step=0.5, disabled=bike)
+        state.bound(st.slider, f"Front frame inertia about the steering axis, kg m2 ({which})",
+                    "chassis.front_yaw_inertia", key="stab_front_izz", min_value=0.1, max_value=2.0, step=0.01,
+                    disabled=bike)
+    if loci:
+        d = st.columns(len(loci))
+        for col, (lab, modes) in zip(d, loci.items()):
+            with col:
+                page.csv_download(f"Download root locus {_label(lab)} (CSV)", lambda m=modes: stability_columns(m),
+                                  what="stability", variant=machine,
+                                  setup_name="benchmark-bicycle" if bike else state.get(lab).name,
+                                  key=f"stab_csv_locus_{lab}")
+with shape_ctl:
+    a, b = st.columns([1, 2])
+    a.slider("Speed for the mode shapes (km/h)", *lim["shape"][0], step=1.0,
+             key=k(f"{pre}_shape_speed", lim["shape"][1]))
+    with a:
+        if shapes:
+            for lab, sh in shapes.items():
+                page.csv_download(f"Download mode shapes {_label(lab)} (CSV)", lambda x=sh: mode_shape_columns(x),
+                                  what="mode_shapes", variant=machine,
+                                  setup_name="benchmark-bicycle" if bike else state.get(lab).name,
+                                  key=f"stab_csv_shape_{lab}")
+    with b:
+        st.caption("Arrow length: how much each part moves, relative to the largest (lateral motion of the rear "
+                   "contact per wheelbase; for the motorcycle its side slip across its heading, for the bicycle "
+                   "its displacement on the road); angle: phase lead over roll (weave, capsize) or steer (wobble, "
+                   "castering). Hover an arrow for the numbers.")
+        for name in cs.MODES[machine]:
+            st.markdown(EXPLAIN[name])
+with resp_ctl:
+    a, b, c = st.columns(3)
+    a.slider("Speed for the response (km/h)", *lim["resp"][0], step=1.0, key=k(f"{pre}_resp_speed", lim["resp"][1]))
+    b.slider("Torque pulse on the handlebar, N m (+ turns it right)", *lim["torque"][0], step=lim["torque"][2],
+             key=k(f"{pre}_torque", lim["torque"][1]))
+    c.slider("Pulse duration (s)", 0.05, 1.0, step=0.05, key=k("stab_pulse", 0.2))
+    if responses:
+        for lab, res in responses.items():
+            st.markdown(f"**{_label(lab)}**: " + fs.countersteering_words(res, torque, pulse))
+        d = st.columns(len(responses))
+        for col, (lab, res) in zip(d, responses.items()):
+            with col:
+                page.csv_download(f"Download response {_label(lab)} (CSV)", lambda r=res: response_columns(r),
+                                  what="response", variant=machine,
+                                  setup_name="benchmark-bicycle" if bike else state.get(lab).name,
+                                  key=f"stab_csv_resp_{lab}")

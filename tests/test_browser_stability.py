@@ -1,0 +1,89 @@
+"""A real browser on the Stability page (issue 12): Debian's headless Chromium against the app.
+
+Screenshots at 1440, 800 and 390 px go to artifacts/screenshots/stability-*.png.
+"""
+
+import pytest
+
+from tests.browser import ARTIFACTS, chart_data, launch, open_page, press_and_wait, settle, slider, streamlit_server
+
+ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
+CHARTS = 3
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    with streamlit_server() as (url, _), sync_playwright() as p:
+        b = launch(p)
+        yield url, b
+        b.close()
+
+
+def _titles_overlap(pg) -> list:
+    """Pairs of chart text boxes (titles, subplot titles, annotations, legend) that overlap."""
+    return pg.evaluate("""() => {
+      const out = [];
+      document.querySelectorAll('.js-plotly-plot').forEach((g, n) => {
+        const boxes = Array.from(g.querySelectorAll('.gtitle, .annotation-text, .legendtext'))
+          .map(e => [e.textContent, e.getBoundingClientRect()]).filter(([t, r]) => t && r.width > 0);
+        for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) {
+          const [ta, a] = boxes[i], [tb, b] = boxes[j];
+          if (a.left < b.right - 1 && b.left < a.right - 1 && a.top < b.bottom - 1 && b.top < a.bottom - 1)
+            out.push([n, ta, tb]);
+        }
+      });
+      return out;
+    }""")
+
+
+def _cut_off(pg) -> list:
+    """Chart text that sticks out of its chart, or out of the page to the right."""
+    return pg.evaluate("""() => {
+      const out = [], width = document.documentElement.clientWidth;
+      document.querySelectorAll('.js-plotly-plot').forEach((g) => {
+        const box = g.getBoundingClientRect();
+        g.querySelectorAll('.gtitle, .annotation-text, .legendtext, .xtick text, .ytick text').forEach(e => {
+          const r = e.getBoundingClientRect();
+          if (r.width && (r.left < box.left - 1 || r.right > box.right + 1 || r.right > width + 1))
+            out.push(e.textContent);
+        });
+      });
+      return out;
+    }""")
+
+
+@pytest.mark.parametrize("width", [1440, 800, 390])
+def test_page_renders_at_width(browser, width):
+    url, b = browser
+    ctx = b.new_context(viewport={"width": width, "height": 1000})
+    pg = ctx.new_page()
+    open_page(pg, url, "stability", CHARTS)
+    assert pg.locator(ERRORS).count() == 0 and "Traceback" not in pg.content()
+    assert pg.locator(".js-plotly-plot").count() == CHARTS
+    text = pg.locator('[data-testid="stMain"]').inner_text()
+    assert "nan" not in text.lower().split() and "countersteering" in text
+    if width >= 800:
+        assert _titles_overlap(pg) == []
+        assert _cut_off(pg) == []
+    pg.screenshot(path=str(ARTIFACTS / f"stability-{width}.png"), full_page=True)
+    ctx.close()
+
+
+def test_slider_redraws_the_locus_and_bicycle_view(browser):
+    url, b = browser
+    ctx = b.new_context(viewport={"width": 1440, "height": 1000})
+    pg = ctx.new_page()
+    open_page(pg, url, "stability", CHARTS)
+    before = chart_data(pg, 0)
+    press_and_wait(pg, slider(pg, "Steering damper, N m s/rad (A)"), "ArrowRight")
+    assert chart_data(pg, 0) != before and pg.locator(ERRORS).count() == 0
+    pg.get_by_text("Benchmark bicycle (no setup)").click()
+    pg.wait_for_function("() => document.body.innerText.includes('benchmark bicycle\\'s 25 parameters')",
+                         timeout=60000)
+    settle(pg)
+    assert pg.locator(ERRORS).count() == 0 and pg.locator(".js-plotly-plot").count() == CHARTS
+    assert pg.locator('input[type="range"][aria-label="Caster angle, deg (A)"]').is_disabled()
+    pg.screenshot(path=str(ARTIFACTS / "stability-bicycle-1440.png"), full_page=True)
+    ctx.close()
