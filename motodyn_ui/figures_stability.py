@@ -33,7 +33,7 @@ def _dash(k: int):
 @functools.lru_cache(maxsize=None)
 def _locus_grid() -> dict:
     return make_subplots(rows=2, cols=2, specs=[[{}, {"rowspan": 2}], [{}, None]],
-                         subplot_titles=["growth rate: real part (1/s)", "complex plane (upper half)",
+                         subplot_titles=["real part (1/s)", "complex plane (1/s)",
                                          "damped frequency (Hz)"],
                          horizontal_spacing=0.1, vertical_spacing=0.14,
                          column_widths=[0.55, 0.45]).layout.to_plotly_json()
@@ -122,8 +122,8 @@ def locus_figure(loci: dict, records: dict | None = None) -> dict:
                    line=dict(color="#555", width=1)),
               dict(type="line", xref="x2", x0=0, x1=0, yref="y2 domain", y0=0, y1=1,
                    line=dict(color="#555", width=1))]
-    notes = [dict(xref="x domain", x=0.01, yref="y", y=lo, yanchor="bottom", xanchor="left", showarrow=False,
-                  text="stable (real part < 0)", font=dict(size=11, color="#2a7a2a")),
+    notes = [dict(xref="x domain", x=0.99, yref="y", y=lo, yanchor="bottom", xanchor="right", showarrow=False,
+                  text="stable", font=dict(size=11, color="#2a7a2a")),
              dict(xref="x2", x=lo, yref="y2 domain", y=0.995, yanchor="top", xanchor="left", showarrow=False,
                   text="stable", font=dict(size=11, color="#2a7a2a"))]
     if records:
@@ -136,26 +136,33 @@ def locus_figure(loci: dict, records: dict | None = None) -> dict:
             for ax in ("x", "x3"):
                 shapes.append(dict(type="line", xref=ax, x0=s, x1=s, yref=f"{ax.replace('x', 'y')} domain",
                                    y0=0, y1=1, line=dict(color=MODE_COLOURS[name], width=1, dash="dot")))
-            notes.append(dict(xref="x", x=s, yref="y domain", y=0.98 - 0.09 * slot, xanchor="left", yanchor="top",
-                              showarrow=False, text=f" {name} {verb} at {s:.0f} km/h",
+            # along the line, alternately from the top and the bottom: neighbours do not collide
+            top_slot = slot % 2 == 0
+            notes.append(dict(xref="x", x=s, yref="y domain", y=0.99 if top_slot else 0.01,
+                              yanchor="top" if top_slot else "bottom", xanchor="left", textangle=-90,
+                              showarrow=False, text=f"{name} {s:.0f} km/h",
+                              hovertext=f"{name} becomes {verb} at {s:.1f} km/h",
                               font=dict(size=11, color=MODE_COLOURS[name]), bgcolor="rgba(255,255,255,0.7)"))
             slot += 1
-    lay = copy.deepcopy(_locus_grid())
-    lay.update(_layout("Root locus: every mode against speed", 620, hovermode="closest",
-                       margin=dict(l=55, r=20, t=70, b=110)))
-    for a in lay["annotations"]:
+    grid = copy.deepcopy(_locus_grid())
+    lay = _layout("Root locus: every mode against speed", 620, hovermode="closest",
+                  margin=dict(l=55, r=60, t=70, b=90))
+    for key, axis in grid.items():
+        if key.startswith(("xaxis", "yaxis")):
+            lay.setdefault(key, {}).update(axis, ticklabeloverflow="allow")
+    for a in grid["annotations"]:
         a["font"] = dict(size=13)
-    lay["annotations"] += notes
+    lay["annotations"] = grid["annotations"] + notes
     lay["shapes"] = shapes
     lay["xaxis"].update(range=[vmin, vmax], matches="x3", showticklabels=False)
     lay["xaxis3"].update(range=[vmin, vmax], title=dict(text="speed (km/h)"))
     lay["yaxis"].update(range=[lo, hi], zeroline=False)
     lay["yaxis3"].update(rangemode="tozero")
     lay["xaxis2"].update(range=[lo, hi], title=dict(text="real part (1/s)"), zeroline=False)
-    lay["yaxis2"].update(range=[0, top], title=dict(text="imaginary part (rad/s)"))
+    lay["yaxis2"].update(range=[0, top])
     lay["coloraxis"] = dict(colorscale="Viridis", cmin=vmin, cmax=vmax,
-                            colorbar=dict(title=dict(text="km/h", side="top"), orientation="h", x=0.7975,
-                                          xanchor="center", y=-0.17, yanchor="top", len=0.4, thickness=10))
+                            colorbar=dict(title=dict(text="km/h", side="top"), x=1.0, xanchor="left", y=0.5,
+                                          len=0.7, thickness=10, tickfont=dict(size=10)))
     return _figure(data, lay)
 
 
@@ -195,24 +202,26 @@ def shape_figure(shapes: dict, wheelbase: dict, speed_kmh: float) -> dict:
     gap = 0.06
     width = (1 - gap * (n - 1)) / n
     data, notes = [], []
-    lay = _layout(f"Mode shapes at {speed_kmh:.0f} km/h: which parts move, how much, in what phase", 400,
-                  hovermode="closest", margin=dict(l=30, r=30, t=110, b=70))
+    lay = _layout(f"Mode shapes at {speed_kmh:.0f} km/h", 400, hovermode="closest",
+                  margin=dict(l=30, r=30, t=120, b=70))
     for j, name in enumerate(names):
         pol = "polar" if j == 0 else f"polar{j + 1}"
         x0 = j * (width + gap)
         lay[pol] = dict(domain=dict(x=[x0, x0 + width], y=[0.0, 0.9]),
                         radialaxis=dict(range=[0, 1.05], showticklabels=False, ticks=""),
-                        angularaxis=dict(direction="counterclockwise", rotation=0, dtick=90))
+                        angularaxis=dict(direction="counterclockwise", rotation=0, tickmode="array",
+                                         tickvals=[0, 90, 180, 270], ticktext=["0°", "+90°", "", "-90°"],
+                                         tickfont=dict(size=10)))
         sh = first[name]
         lam = complex(sh.eigenvalue[0])
         if sh.present[0] and lam.imag != 0:
-            title = f"{name}: {abs(lam.imag) / (2 * math.pi):.2f} Hz, damping {-lam.real / abs(lam):.2f}"
+            title = f"{name}<br>{abs(lam.imag) / (2 * math.pi):.2f} Hz<br>damping {-lam.real / abs(lam):.2f}"
         elif sh.present[0]:
-            title = f"{name}: real root {lam.real:.2f} 1/s"
+            title = f"{name}<br>real root<br>{lam.real:.2f} 1/s"
         else:
-            title = f"{name}: absent at this speed"
+            title = f"{name}<br>absent at<br>this speed"
         notes.append(dict(xref="paper", yref="paper", x=x0 + width / 2, y=1.0, yanchor="bottom", xanchor="center",
-                          showarrow=False, text=title, font=dict(size=13)))
+                          showarrow=False, text=title, font=dict(size=12)))
         for k, (label, by_mode) in enumerate(shapes.items()):
             s = by_mode.get(name)
             if s is None or not s.present[0]:
@@ -269,9 +278,8 @@ def response_figure(responses: dict, duration: float) -> dict:
     lay["shapes"] = [dict(type="rect", xref=f"x{'' if i == 1 else i}", x0=0, x1=duration,
                           yref=f"y{'' if i == 1 else i} domain", y0=0, y1=1, fillcolor="rgba(255,165,0,0.15)",
                           line=dict(width=0), layer="below") for i in (1, 2, 3)]
-    for i in (1, 2):
-        lay[f"xaxis{'' if i == 1 else i}"]["matches"] = f"x{i + 2}"
-        lay[f"xaxis{'' if i == 1 else i}"]["showticklabels"] = False
+    lay["xaxis"].update(matches="x3", showticklabels=False)
+    lay["xaxis2"].update(matches="x3", title=dict(text="time (s)"))
     lay["xaxis3"]["title"] = dict(text="time (s)")
     lay["xaxis4"]["title"] = dict(text="lateral, + right (m; scale exaggerated)")
     lay["yaxis4"]["title"] = dict(text="ahead (m)")
@@ -297,7 +305,8 @@ def countersteering_words(res, torque: float, duration: float) -> str:
         return "right" if x > 0 else "left"
 
     t = res.time
-    early = t <= duration + 0.05
+    # the steer while the torque is on (afterwards the front wheel follows the lean)
+    early = t <= max(duration, t[1])
     i = int(np.argmax(np.abs(res.steer[early])))
     steer0 = float(res.steer[i]) * DEG
     j = int(np.searchsorted(t, min(duration + 0.5, t[-1])))

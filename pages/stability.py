@@ -91,7 +91,7 @@ with top:
     c1.radio("Machine", list(MACHINES), key="stab_machine", format_func=MACHINES.get)
     c2.slider("Speed range (km/h)", *lim["range"][0], step=1.0, key=k(f"{pre}_range", lim["range"][1]))
 with locus_slot:
-    st.caption("Real part > 0: the mode grows (unstable); the green band is stable. Frequencies are the damped "
+    st.caption("Real part > 0: the mode grows (unstable); the green band is stable. The complex plane shows the upper half (the lower is its mirror image); frequencies are the damped "
                "ones. Grey dots are the other roots (the tyres' lagging side forces and the fast steer root; some "
                "lie below the view: double-click the chart to see them all). Setup B is dashed, with open markers.")
 with table_slot:

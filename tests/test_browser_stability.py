@@ -57,23 +57,23 @@ def _cut_off(pg) -> list:
 @pytest.mark.parametrize("width", [1440, 800, 390])
 def test_page_renders_at_width(browser, width):
     url, b = browser
-    ctx = b.new_context(viewport={"width": width, "height": 1000})
+    # Streamlit scrolls its main area, not the document: a tall window shows the whole page
+    ctx = b.new_context(viewport={"width": width, "height": 4200 if width < 800 else 3000})
     pg = ctx.new_page()
     open_page(pg, url, "stability", CHARTS)
     assert pg.locator(ERRORS).count() == 0 and "Traceback" not in pg.content()
     assert pg.locator(".js-plotly-plot").count() == CHARTS
     text = pg.locator('[data-testid="stMain"]').inner_text()
     assert "nan" not in text.lower().split() and "countersteering" in text
-    if width >= 800:
-        assert _titles_overlap(pg) == []
-        assert _cut_off(pg) == []
+    assert _titles_overlap(pg) == []
+    assert _cut_off(pg) == []
     pg.screenshot(path=str(ARTIFACTS / f"stability-{width}.png"), full_page=True)
     ctx.close()
 
 
 def test_slider_redraws_the_locus_and_bicycle_view(browser):
     url, b = browser
-    ctx = b.new_context(viewport={"width": 1440, "height": 1000})
+    ctx = b.new_context(viewport={"width": 1440, "height": 3000})
     pg = ctx.new_page()
     open_page(pg, url, "stability", CHARTS)
     before = chart_data(pg, 0)
