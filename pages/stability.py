@@ -4,6 +4,7 @@ import math
 
 import streamlit as st
 
+from motodyn_core import ValidationError
 from motodyn_core.tables import KMH, mode_shape_columns, response_columns, stability_columns
 from motodyn_ui import cached_stability as cs
 from motodyn_ui import figures_stability as fs
@@ -52,8 +53,27 @@ def _label(lab: str) -> str:
     return "Benchmark bicycle" if lab == "bicycle" else lab
 
 
+def per_machine(what: str, compute) -> dict:
+    """{label: compute(setup)}; a setup the model cannot use gets its message and keeps its last result."""
+    out = {}
+    for lab, s in machines.items():
+        with alerts:
+            res = page.compute_or_last(f"stab_{what}_{machine}_{lab}", lambda s=s: compute(s),
+                                       f"{what.capitalize()} of {_label(lab) if bike else 'setup ' + lab}")
+        if res is not None:
+            out[lab] = res
+    return out
+
+
 # Charts first (motodyn_ui.page): containers in the order shown, the charts drawn into them, controls last.
-top = st.container()
+alerts, top = st.container(), st.container()
+for lab in [lab for lab, s in machines.items() if s is not None]:
+    try:
+        cs.params(machines[lab])
+    except ValidationError as exc:
+        alerts.error(f"Setup {lab} cannot be used by the motorcycle model: {exc}. It is left out of this page; "
+                     "fix it on the Setups A and B page.")
+        del machines[lab]
 locus_slot = st.container()
 st.subheader("Critical speeds and damping in 0-300 km/h")
 table_slot = st.container()
@@ -65,23 +85,19 @@ resp_slot, resp_ctl = st.container(), st.container()
 
 lo, hi = (max(x * KMH, 0.0 if bike else 0.5) for x in rng)
 hi = max(hi, lo + 1.0)
-loci = page.compute_or_last(f"stab_locus_{machine}", lambda: {lab: cs.locus(s, lo, hi)
-                                                                 for lab, s in machines.items()}, "Root locus")
-records = page.compute_or_last(f"stab_summary_{machine}", lambda: {lab: cs.summary(s) for lab, s in machines.items()},
-                               "Critical speeds")
+loci = per_machine("root locus", lambda s: cs.locus(s, lo, hi))
+records = per_machine("critical speeds", cs.summary)
 if loci:
     page.chart(fs.locus_figure({_label(a): m for a, m in loci.items()},
-                               {_label(a): r for a, r in (records or {}).items()}), key="stab_locus", where=locus_slot)
+                               {_label(a): r for a, r in records.items()}), key="stab_locus", where=locus_slot)
 shape_ms = max(shape_kmh * KMH, 0.0 if bike else 0.5)
-shapes = page.compute_or_last(f"stab_shapes_{machine}", lambda: {lab: cs.shapes(s, shape_ms)
-                                                                   for lab, s in machines.items()}, "Mode shapes")
+shapes = per_machine("mode shapes", lambda s: cs.shapes(s, shape_ms))
 if shapes:
     page.chart(fs.shape_figure({_label(a): sh for a, sh in shapes.items()},
                                {_label(a): cs.wheelbase(s) for a, s in machines.items()}, shape_kmh),
                key="stab_shapes", where=shape_slot)
 resp_ms = resp_kmh * KMH
-responses = page.compute_or_last(f"stab_resp_{machine}", lambda: {lab: cs.response(s, resp_ms, torque, pulse)
-                                                                   for lab, s in machines.items()}, "Response")
+responses = per_machine("response", lambda s: cs.response(s, resp_ms, torque, pulse))
 if responses:
     page.chart(fs.response_figure({_label(a): r for a, r in responses.items()}, pulse), key="stab_resp",
                where=resp_slot)
