@@ -73,6 +73,22 @@ def bench_acceleration(repeats: int) -> None:
            grid < 0.5)
 
 
+def bench_stability(repeats: int) -> None:
+    from motodyn_core import sharp
+    from motodyn_core import stability as stab
+
+    p = sharp.from_setup(ducati_848())
+    speeds = np.linspace(0.5, 100.0, 1000)
+    eig = median_time(lambda: sharp.modes(p, speeds), repeats)
+    record("stability: 1000 speeds of the motorcycle, eigenvalues and modes", f"{eig * 1e3:.1f} ms", "< 20 ms",
+           eig < 0.02)
+    t = stab.time_grid(5.0, 0.001)
+    torque = stab.pulse(t, 10.0, 0.2)
+    resp = median_time(lambda: sharp.steer_torque_response(p, 20.0, torque, t), repeats)
+    record("stability: one 5 s steer-torque response at 1 kHz output", f"{resp * 1e3:.1f} ms", "< 10 ms",
+           resp < 0.01)
+
+
 def bench_import(repeats: int) -> None:
     code = "import time; t = time.perf_counter(); import motodyn_core; print(time.perf_counter() - t)"
     times = [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -106,6 +122,7 @@ def main(argv=None) -> int:
           "medians over repeats")
     bench_turning(repeats)
     bench_acceleration(repeats)
+    bench_stability(repeats)
     bench_import(3 if args.quick else 7)
     if not args.no_browser:
         bench_browser(4 if args.quick else 12)
