@@ -51,18 +51,70 @@ def locus(setup: Setup | None, speed_min: float, speed_max: float) -> stab.Modes
     return _modes(setup, np.linspace(speed_min, speed_max, LOCUS_POINTS))
 
 
+#: The critical speeds the table shows: (mode, what it becomes above that speed).
+CRITICAL = (("weave", "stable"), ("capsize", "unstable"), ("wobble", "unstable"))
+
+
+def _first_crossing(track, becomes: str, part=slice(None)):
+    """(index i of the first interval [i, i+1] where the mode becomes ``becomes``, real parts) or None."""
+    re, present = track.real[part], track.present[part]
+    a, b = re[:-1], re[1:]
+    hit = present[:-1] & present[1:] & ((a > 0) & (b <= 0) if becomes == "stable" else (a < 0) & (b >= 0))
+    i = np.flatnonzero(hit)
+    return None if i.size == 0 else (int(i[0]), re)
+
+
+def _crossings(setup, grid, *, rounds: int = 3, points: int = 16) -> dict:
+    """{mode: lowest speed in the grid's range where it becomes stable or unstable (CRITICAL), or None}.
+
+    The same crossings as :func:`motodyn_core.stability.critical_speed` (the labelled mode's real
+    part through zero, real-pair parents counted), found by bracketing on the grid, then ``rounds``
+    subdivisions of every bracket into ``points`` speeds, all modes' brackets in one stacked
+    eigenproblem per round (a scalar root finder makes a dozen single-speed calls per mode), and a
+    final linear interpolation: the bracket shrinks by (points - 1)^rounds, from 0.28 m/s to
+    8e-5 m/s, and the interpolation's error is of the order of its square. [m/s]
+    """
+    names = [r.name for r in grid.rules.rules]
+    out, brackets = {}, {}
+    for name, becomes in CRITICAL:
+        hit = _first_crossing(grid.mode(name, real_pair=True), becomes) if name in names else None
+        out[name] = None
+        if hit is not None:
+            i, re = hit
+            brackets[name] = (grid.speeds[i], grid.speeds[i + 1], re[i], re[i + 1])
+    for _ in range(rounds):
+        if not brackets:
+            break
+        todo = list(brackets)
+        sub = _modes(setup, np.concatenate([np.linspace(brackets[n][0], brackets[n][1], points) for n in todo]))
+        for k, name in enumerate(todo):
+            part = slice(k * points, (k + 1) * points)
+            hit = _first_crossing(sub.mode(name, real_pair=True), dict(CRITICAL)[name], part)
+            if hit is not None:           # else the label changed inside the bracket: keep the bracket
+                j, re = hit
+                v = sub.speeds[part]
+                brackets[name] = (v[j], v[j + 1], re[j], re[j + 1])
+    for name, (lo, hi, re_lo, re_hi) in brackets.items():
+        out[name] = float(lo + (hi - lo) * re_lo / (re_lo - re_hi)) if re_lo != re_hi else float(lo)
+    return out
+
+
 @st.cache_data(**_CACHE)
 def summary(setup: Setup | None) -> dict:
-    """:func:`motodyn_core.tables.stability_record` over 0-300 km/h (critical speeds by root finding)."""
-    p = params(setup)
+    """:func:`motodyn_core.tables.stability_record` over 0-300 km/h.
+
+    The bicycle's critical speeds are :func:`motodyn_core.whipple.critical_speeds` (exact
+    characteristic-polynomial roots); the motorcycle's are :func:`_crossings` on a 300-speed
+    grid, which costs a tenth of :func:`motodyn_core.sharp.critical_speeds` (Brent's method on
+    single-speed eigenproblems) and agrees with it to 1e-6 m/s (tests/test_page_stability.py).
+    """
     if setup is None:
         modes = _modes(setup, np.linspace(0.0, SUMMARY_MAX, 400))
-        c = whipple.critical_speeds(p, SUMMARY_MAX, grid=500)
+        c = whipple.critical_speeds(params(setup), SUMMARY_MAX, grid=500)
         crit = {"weave": c.weave, "capsize": c.capsize, "wobble": None}
     else:
         modes = _modes(setup, np.linspace(SUMMARY_MIN_MOTORCYCLE, SUMMARY_MAX, 300))
-        c = sharp.critical_speeds(p, SUMMARY_MIN_MOTORCYCLE, SUMMARY_MAX, grid=60)
-        crit = {"weave": c.weave, "capsize": c.capsize, "wobble": c.wobble}
+        crit = _crossings(setup, modes)
     return stability_record(modes, crit)
 
 

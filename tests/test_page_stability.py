@@ -159,3 +159,20 @@ def test_setup_the_model_cannot_use():
     names = [t["name"] for t in chart(at, "stab_locus")["data"]]
     assert "A: wobble" in names and not any(n.startswith("B:") for n in names)
     assert "nan" not in " ".join(str(v) for v in at.dataframe[0].value.to_numpy().ravel()).lower()
+
+
+@pytest.mark.parametrize("damping, caster_deg, relax", [(6.8, 27.0, 0.244), (3.0, 23.0, 0.3), (20.0, 30.0, 0.15)])
+def test_table_crossings_are_the_core_critical_speeds(damping, caster_deg, relax):
+    from motodyn_ui import cached_stability as cs
+    s = ducati_848()
+    s = dataclasses.replace(s, chassis=dataclasses.replace(s.chassis, steering_damping=damping,
+                                                           caster=math.radians(caster_deg),
+                                                           front_relaxation_length=relax))
+    grid = sharp.modes(sharp.from_setup(s), np.linspace(cs.SUMMARY_MIN_MOTORCYCLE, cs.SUMMARY_MAX, 300))
+    got = cs._crossings(s, grid)
+    ref = sharp.critical_speeds(sharp.from_setup(s), cs.SUMMARY_MIN_MOTORCYCLE, cs.SUMMARY_MAX)
+    for name in ("weave", "capsize", "wobble"):
+        want = getattr(ref, name)
+        assert (got[name] is None) == (want is None)
+        if want is not None:
+            assert got[name] == pytest.approx(want, abs=1e-6)
