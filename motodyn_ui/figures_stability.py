@@ -246,6 +246,9 @@ def shape_figure(shapes: dict, wheelbase: dict, speed_kmh: float) -> dict:
 def response_figure(responses: dict, duration: float) -> dict:
     """Roll, steer and yaw rate against time and the path seen from above, after a torque pulse.
 
+    Positive is to the right throughout; the path runs up the chart (ahead) with its lateral
+    scale exaggerated.
+
     Parameters
     ----------
     responses : dict
@@ -253,8 +256,7 @@ def response_figure(responses: dict, duration: float) -> dict:
     duration : float
         Pulse length, shaded on the time panels. [s]
     """
-    titles = ("roll (deg, + right)", "steer (deg, + right)", "yaw rate (deg/s, + right)",
-              "path seen from above (m)")
+    titles = ("roll (deg)", "steer (deg)", "yaw rate (deg/s)", "path from above (m)")
     data = []
     for k, (label, res) in enumerate(responses.items()):
         t = res.time
@@ -271,7 +273,7 @@ def response_figure(responses: dict, duration: float) -> dict:
                          line=dict(color=["#1f77b4", "#d62728"][k % 2], dash=_dash(k)),
                          hovertemplate=f"{label}: %{{x:.2f}} m right, %{{y:.1f}} m ahead at %{{customdata:.2f}} s"
                                        "<extra></extra>"))
-    lay = _layout("Response to a steering-torque pulse (shaded: torque on)", 600,
+    lay = _layout("Response to a torque pulse", 600,
                   (2, 2, titles, 0.1, 0.16), hovermode="closest")
     for a in lay["annotations"]:
         a["font"] = dict(size=13)
@@ -281,8 +283,7 @@ def response_figure(responses: dict, duration: float) -> dict:
     lay["xaxis"].update(matches="x3", showticklabels=False)
     lay["xaxis2"].update(matches="x3", title=dict(text="time (s)"))
     lay["xaxis3"]["title"] = dict(text="time (s)")
-    lay["xaxis4"]["title"] = dict(text="lateral, + right (m; scale exaggerated)")
-    lay["yaxis4"]["title"] = dict(text="ahead (m)")
+    lay["xaxis4"]["title"] = dict(text="lateral (m)")
     return _figure(data, lay)
 
 
@@ -322,5 +323,6 @@ def countersteering_words(res, torque: float, duration: float) -> str:
                  "tyres run out from under the mass centre, the machine falls into the lean, and the lean, not "
                  "the steer, turns it.")
     else:
-        text += " At this speed the response is not the countersteering pattern (steer one way, lean and turn the other)."
+        text += (" At this speed the response is not the countersteering pattern (steer one way, lean and turn "
+                 "the other).")
     return text

@@ -46,6 +46,8 @@ shape_kmh = v(f"{pre}_shape_speed", lim["shape"][1])
 resp_kmh = v(f"{pre}_resp_speed", lim["resp"][1])
 torque = v(f"{pre}_torque", lim["torque"][1])
 pulse = v("stab_pulse", 0.2)
+VIEWS = ["Root locus and critical speeds", "Mode shapes", "Response to a push on the handlebar"]
+view = v("stab_view", VIEWS[0])
 machines = {"bicycle": None} if bike else page.setups_in_view()
 
 
@@ -65,8 +67,9 @@ def per_machine(what: str, compute) -> dict:
     return out
 
 
-# Charts first (motodyn_ui.page): containers in the order shown, the charts drawn into them, controls last.
-alerts, top = st.container(), st.container()
+# Charts first (motodyn_ui.page): containers in the order shown, the chart drawn into its slot, controls last.
+# One view at a time, as on the Cornering page: a setup slider then redraws one chart, not three.
+alerts, radios, top, slot, below, sliders_slot = (st.container() for _ in range(6))
 for lab in [lab for lab, s in machines.items() if s is not None]:
     try:
         cs.params(machines[lab])
@@ -74,61 +77,99 @@ for lab in [lab for lab, s in machines.items() if s is not None]:
         alerts.error(f"Setup {lab} cannot be used by the motorcycle model: {exc}. It is left out of this page; "
                      "fix it on the Setups A and B page.")
         del machines[lab]
-locus_slot = st.container()
-st.subheader("Critical speeds and damping in 0-300 km/h")
-table_slot = st.container()
-sliders_slot = st.container()
-st.subheader("Mode shapes")
-shape_slot, shape_ctl = st.container(), st.container()
-st.subheader("Response to a push on the handlebar")
-resp_slot, resp_ctl = st.container(), st.container()
 
-lo, hi = (max(x * KMH, 0.0 if bike else 0.5) for x in rng)
-hi = max(hi, lo + 1.0)
-loci = per_machine("root locus", lambda s: cs.locus(s, lo, hi))
-records = per_machine("critical speeds", cs.summary)
-if loci:
-    page.chart(fs.locus_figure({_label(a): m for a, m in loci.items()},
-                               {_label(a): r for a, r in records.items()}), key="stab_locus", where=locus_slot)
-shape_ms = max(shape_kmh * KMH, 0.0 if bike else 0.5)
-shapes = per_machine("mode shapes", lambda s: cs.shapes(s, shape_ms))
-if shapes:
-    page.chart(fs.shape_figure({_label(a): sh for a, sh in shapes.items()},
-                               {_label(a): cs.wheelbase(s) for a, s in machines.items()}, shape_kmh),
-               key="stab_shapes", where=shape_slot)
-resp_ms = resp_kmh * KMH
-responses = per_machine("response", lambda s: cs.response(s, resp_ms, torque, pulse))
-if responses:
-    page.chart(fs.response_figure({_label(a): r for a, r in responses.items()}, pulse), key="stab_resp",
-               where=resp_slot)
 
-with top:
-    c1, c2 = st.columns([1, 2])
-    c1.radio("Machine", list(MACHINES), key="stab_machine", format_func=MACHINES.get)
-    c2.slider("Speed range (km/h)", *lim["range"][0], step=1.0, key=k(f"{pre}_range", lim["range"][1]))
-with locus_slot:
-    st.caption("Real part > 0: the mode grows (unstable); the green band is stable. The complex plane shows the upper half (the lower is its mirror image); frequencies are the damped "
-               "ones. Grey dots are the other roots (the tyres' lagging side forces and the fast steer root; some "
-               "lie below the view: double-click the chart to see them all). Setup B is dashed, with open markers.")
-with table_slot:
-    if records:
-        rows = {"weave_speed_kmh": "weave becomes stable at (km/h)",
-                "capsize_speed_kmh": "capsize becomes unstable at (km/h)",
-                "wobble_speed_kmh": "wobble becomes unstable at (km/h)",
-                "weave_best_damping_ratio": "weave: best damping ratio",
-                "weave_best_damping_speed_kmh": "weave: best damping at (km/h)",
-                "weave_least_damping_ratio": "weave: least damping ratio above that speed",
-                "weave_least_damping_speed_kmh": "weave: least damping at (km/h)",
-                "wobble_least_damping_ratio": "wobble: least damping ratio",
-                "wobble_least_damping_speed_kmh": "wobble: least damping at (km/h)"}
-        if bike:
-            rows = {key: text for key, text in rows.items() if not key.startswith("wobble")}
-        table = page.compare_table({_label(a): {key: r[key] for key in rows} for a, r in records.items()}, rows)
-        page.table(table)
-        st.caption("Damping ratio: -real part / |eigenvalue| (1 for a decaying real root, 0 on the edge of "
-                   "stability, negative when growing). \"not reached\": no such speed in the range. "
-                   + ("The bicycle's range starts at 0 km/h." if bike else
-                      "The motorcycle's range starts at 1.8 km/h: its tyre lag divides by the speed."))
+def _setup_name(lab: str) -> str:
+    return "benchmark-bicycle" if bike else state.get(lab).name
+
+
+if view == VIEWS[0]:
+    lo, hi = (max(x * KMH, 0.0 if bike else 0.5) for x in rng)
+    hi = max(hi, lo + 1.0)
+    loci = per_machine("root locus", lambda s: cs.locus(s, lo, hi))
+    records = per_machine("critical speeds", cs.summary)
+    if loci:
+        page.chart(fs.locus_figure({_label(a): m for a, m in loci.items()},
+                                   {_label(a): r for a, r in records.items()}), key="stab_locus", where=slot)
+    top.slider("Speed range (km/h)", *lim["range"][0], step=1.0, key=k(f"{pre}_range", lim["range"][1]))
+    with below:
+        st.caption("Real part > 0: the mode grows (unstable); the green band is stable. The complex plane shows the "
+                   "upper half (the lower is its mirror image); frequencies are the damped ones. Grey dots are the "
+                   "other roots (the tyres' lagging side forces and the fast steer root; some lie below the view: "
+                   "double-click the chart to see them all). Setup B is dashed, with open markers.")
+        st.markdown("**Critical speeds and damping in 0-300 km/h**")
+        if records:
+            rows = {"weave_speed_kmh": "weave becomes stable at (km/h)",
+                    "capsize_speed_kmh": "capsize becomes unstable at (km/h)",
+                    "wobble_speed_kmh": "wobble becomes unstable at (km/h)",
+                    "weave_best_damping_ratio": "weave: best damping ratio",
+                    "weave_best_damping_speed_kmh": "weave: best damping at (km/h)",
+                    "weave_least_damping_ratio": "weave: least damping ratio above that speed",
+                    "weave_least_damping_speed_kmh": "weave: least damping at (km/h)",
+                    "wobble_least_damping_ratio": "wobble: least damping ratio",
+                    "wobble_least_damping_speed_kmh": "wobble: least damping at (km/h)"}
+            if bike:
+                rows = {key: text for key, text in rows.items() if not key.startswith("wobble")}
+            page.table(page.compare_table({_label(a): {key: r[key] for key in rows} for a, r in records.items()}, rows))
+            st.caption("Damping ratio: -real part / |eigenvalue| (1 for a decaying real root, 0 on the edge of "
+                       "stability, negative when growing). \"not reached\": no such speed in the range. "
+                       + ("The bicycle's range starts at 0 km/h." if bike else
+                          "The motorcycle's range starts at 1.8 km/h: its tyre lag divides by the speed."))
+        for col, (lab, modes) in zip(st.columns(max(len(loci), 1)), loci.items()):
+            with col:
+                page.csv_download(f"Download root locus {_label(lab)} (CSV)", lambda m=modes: stability_columns(m),
+                                  what="stability", variant=machine, setup_name=_setup_name(lab),
+                                  key=f"stab_csv_locus_{lab}")
+elif view == VIEWS[1]:
+    shape_ms = max(shape_kmh * KMH, 0.0 if bike else 0.5)
+    shapes = per_machine("mode shapes", lambda s: cs.shapes(s, shape_ms))
+    if shapes:
+        page.chart(fs.shape_figure({_label(a): sh for a, sh in shapes.items()},
+                                   {_label(a): cs.wheelbase(machines[a]) for a in shapes}, shape_kmh),
+                   key="stab_shapes", where=slot)
+    top.slider("Speed for the mode shapes (km/h)", *lim["shape"][0], step=1.0,
+               key=k(f"{pre}_shape_speed", lim["shape"][1]))
+    with below:
+        st.caption("Arrow length: how much each part moves, relative to the largest (lateral motion of the rear "
+                   "contact per wheelbase; for the motorcycle its side slip across its heading, for the bicycle "
+                   "its displacement on the road); angle: phase lead over roll (weave, capsize) or steer (wobble, "
+                   "castering). Hover an arrow for the numbers. Setup B is dashed.")
+        for name in cs.MODES[machine]:
+            st.markdown(EXPLAIN[name])
+        for col, (lab, sh) in zip(st.columns(max(len(shapes), 1)), shapes.items()):
+            with col:
+                page.csv_download(f"Download mode shapes {_label(lab)} (CSV)", lambda x=sh: mode_shape_columns(x),
+                                  what="mode_shapes", variant=machine, setup_name=_setup_name(lab),
+                                  key=f"stab_csv_shape_{lab}")
+else:
+    resp_ms = resp_kmh * KMH
+    responses = per_machine("response", lambda s: cs.response(s, resp_ms, torque, pulse))
+    if responses:
+        page.chart(fs.response_figure({_label(a): r for a, r in responses.items()}, pulse), key="stab_resp",
+                   where=slot)
+    with top:
+        a, b, c = st.columns(3)
+        a.slider("Speed for the response (km/h)", *lim["resp"][0], step=1.0,
+                 key=k(f"{pre}_resp_speed", lim["resp"][1]))
+        b.slider("Torque pulse on the handlebar, N m (+ turns it right)", *lim["torque"][0], step=lim["torque"][2],
+                 key=k(f"{pre}_torque", lim["torque"][1]))
+        c.slider("Pulse duration (s)", 0.05, 1.0, step=0.05, key=k("stab_pulse", 0.2))
+    with below:
+        st.caption("A rectangular pulse of steering torque from straight running at constant speed; the linear "
+                   "model's exact response over 5 s (shaded: torque on). Positive is to the right; the path runs "
+                   "up the chart, its lateral scale exaggerated. Setup B is dashed.")
+        for lab, res in responses.items():
+            st.markdown(f"**{_label(lab)}**: " + fs.countersteering_words(res, torque, pulse))
+        for col, (lab, res) in zip(st.columns(max(len(responses), 1)), responses.items()):
+            with col:
+                page.csv_download(f"Download response {_label(lab)} (CSV)", lambda r=res: response_columns(r),
+                                  what="response", variant=machine, setup_name=_setup_name(lab),
+                                  key=f"stab_csv_resp_{lab}")
+
+with radios:
+    r1, r2 = st.columns([1, 2])
+    r1.radio("Machine", list(MACHINES), key="stab_machine", format_func=MACHINES.get)
+    r2.radio("Chart", VIEWS, key="stab_view")
 with sliders_slot:
     if bike:
         st.info("The benchmark bicycle's 25 parameters are fixed (Meijaard et al. 2007, Table 1); the sliders "
@@ -156,45 +197,3 @@ with sliders_slot:
         state.bound(st.slider, f"Front frame inertia about the steering axis, kg m2 ({which})",
                     "chassis.front_yaw_inertia", key="stab_front_izz", min_value=0.1, max_value=2.0, step=0.01,
                     disabled=bike)
-    if loci:
-        d = st.columns(len(loci))
-        for col, (lab, modes) in zip(d, loci.items()):
-            with col:
-                page.csv_download(f"Download root locus {_label(lab)} (CSV)", lambda m=modes: stability_columns(m),
-                                  what="stability", variant=machine,
-                                  setup_name="benchmark-bicycle" if bike else state.get(lab).name,
-                                  key=f"stab_csv_locus_{lab}")
-with shape_ctl:
-    a, b = st.columns([1, 2])
-    a.slider("Speed for the mode shapes (km/h)", *lim["shape"][0], step=1.0,
-             key=k(f"{pre}_shape_speed", lim["shape"][1]))
-    with a:
-        if shapes:
-            for lab, sh in shapes.items():
-                page.csv_download(f"Download mode shapes {_label(lab)} (CSV)", lambda x=sh: mode_shape_columns(x),
-                                  what="mode_shapes", variant=machine,
-                                  setup_name="benchmark-bicycle" if bike else state.get(lab).name,
-                                  key=f"stab_csv_shape_{lab}")
-    with b:
-        st.caption("Arrow length: how much each part moves, relative to the largest (lateral motion of the rear "
-                   "contact per wheelbase; for the motorcycle its side slip across its heading, for the bicycle "
-                   "its displacement on the road); angle: phase lead over roll (weave, capsize) or steer (wobble, "
-                   "castering). Hover an arrow for the numbers.")
-        for name in cs.MODES[machine]:
-            st.markdown(EXPLAIN[name])
-with resp_ctl:
-    a, b, c = st.columns(3)
-    a.slider("Speed for the response (km/h)", *lim["resp"][0], step=1.0, key=k(f"{pre}_resp_speed", lim["resp"][1]))
-    b.slider("Torque pulse on the handlebar, N m (+ turns it right)", *lim["torque"][0], step=lim["torque"][2],
-             key=k(f"{pre}_torque", lim["torque"][1]))
-    c.slider("Pulse duration (s)", 0.05, 1.0, step=0.05, key=k("stab_pulse", 0.2))
-    if responses:
-        for lab, res in responses.items():
-            st.markdown(f"**{_label(lab)}**: " + fs.countersteering_words(res, torque, pulse))
-        d = st.columns(len(responses))
-        for col, (lab, res) in zip(d, responses.items()):
-            with col:
-                page.csv_download(f"Download response {_label(lab)} (CSV)", lambda r=res: response_columns(r),
-                                  what="response", variant=machine,
-                                  setup_name="benchmark-bicycle" if bike else state.get(lab).name,
-                                  key=f"stab_csv_resp_{lab}")

@@ -5,10 +5,10 @@ Screenshots at 1440, 800 and 390 px go to artifacts/screenshots/stability-*.png.
 
 import pytest
 
-from tests.browser import ARTIFACTS, chart_data, launch, open_page, press_and_wait, settle, slider, streamlit_server
+from tests.browser import (ARTIFACTS, MARK_JS, REDRAWN_JS, chart_data, launch, open_page, press_and_wait, settle,
+                           slider, streamlit_server)
 
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
-CHARTS = 3
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +26,7 @@ def _titles_overlap(pg) -> list:
     return pg.evaluate("""() => {
       const out = [];
       document.querySelectorAll('.js-plotly-plot').forEach((g, n) => {
-        const boxes = Array.from(g.querySelectorAll('.gtitle, .annotation-text, .legendtext'))
+        const boxes = Array.from(g.querySelectorAll('.gtitle, .annotation-text, .legendtext, text[class*="title"]'))
           .map(e => [e.textContent, e.getBoundingClientRect()]).filter(([t, r]) => t && r.width > 0);
         for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) {
           const [ta, a] = boxes[i], [tb, b] = boxes[j];
@@ -44,7 +44,8 @@ def _cut_off(pg) -> list:
       const out = [], width = document.documentElement.clientWidth;
       document.querySelectorAll('.js-plotly-plot').forEach((g) => {
         const box = g.getBoundingClientRect();
-        g.querySelectorAll('.gtitle, .annotation-text, .legendtext, .xtick text, .ytick text').forEach(e => {
+        g.querySelectorAll('.gtitle, .annotation-text, .legendtext, text[class*="title"], .xtick text, .ytick text')
+          .forEach(e => {
           const r = e.getBoundingClientRect();
           if (r.width && (r.left < box.left - 1 || r.right > box.right + 1 || r.right > width + 1))
             out.push(e.textContent);
@@ -54,28 +55,43 @@ def _cut_off(pg) -> list:
     }""")
 
 
+VIEWS = [("locus", None, "Critical speeds and damping"), ("shapes", "Mode shapes", "Weave (about 0.5-4 Hz)"),
+         ("response", "Response to a push on the handlebar", "That is countersteering")]
+
+
+def _check(pg) -> None:
+    assert pg.locator(ERRORS).count() == 0 and "Traceback" not in pg.content()
+    assert pg.locator(".js-plotly-plot").count() == 1
+    words = pg.locator('[data-testid="stMain"]').inner_text().lower().split()
+    assert "nan" not in words and "none" not in words
+    assert _titles_overlap(pg) == []
+    assert _cut_off(pg) == []
+
+
 @pytest.mark.parametrize("width", [1440, 800, 390])
 def test_page_renders_at_width(browser, width):
     url, b = browser
     # Streamlit scrolls its main area, not the document: a tall window shows the whole page
-    ctx = b.new_context(viewport={"width": width, "height": 4200 if width < 800 else 3000})
+    ctx = b.new_context(viewport={"width": width, "height": 3000 if width < 800 else 2200})
     pg = ctx.new_page()
-    open_page(pg, url, "stability", CHARTS)
-    assert pg.locator(ERRORS).count() == 0 and "Traceback" not in pg.content()
-    assert pg.locator(".js-plotly-plot").count() == CHARTS
-    text = pg.locator('[data-testid="stMain"]').inner_text()
-    assert "nan" not in text.lower().split() and "countersteering" in text
-    assert _titles_overlap(pg) == []
-    assert _cut_off(pg) == []
-    pg.screenshot(path=str(ARTIFACTS / f"stability-{width}.png"), full_page=True)
+    open_page(pg, url, "stability", 1)
+    for name, radio, text in VIEWS:
+        if radio:
+            pg.evaluate(MARK_JS)
+            pg.locator('[data-testid="stRadio"]').get_by_text(radio, exact=True).click()
+            pg.wait_for_function(REDRAWN_JS, timeout=60000)
+            settle(pg)
+        assert text in pg.locator('[data-testid="stMain"]').inner_text()
+        _check(pg)
+        pg.screenshot(path=str(ARTIFACTS / f"stability-{name}-{width}.png"), full_page=True)
     ctx.close()
 
 
 def test_slider_redraws_the_locus_and_bicycle_view(browser):
     url, b = browser
-    ctx = b.new_context(viewport={"width": 1440, "height": 3000})
+    ctx = b.new_context(viewport={"width": 1440, "height": 2200})
     pg = ctx.new_page()
-    open_page(pg, url, "stability", CHARTS)
+    open_page(pg, url, "stability", 1)
     before = chart_data(pg, 0)
     press_and_wait(pg, slider(pg, "Steering damper, N m s/rad (A)"), "ArrowRight")
     assert chart_data(pg, 0) != before and pg.locator(ERRORS).count() == 0
@@ -83,7 +99,7 @@ def test_slider_redraws_the_locus_and_bicycle_view(browser):
     pg.wait_for_function("() => document.body.innerText.includes('benchmark bicycle\\'s 25 parameters')",
                          timeout=60000)
     settle(pg)
-    assert pg.locator(ERRORS).count() == 0 and pg.locator(".js-plotly-plot").count() == CHARTS
+    _check(pg)
     assert pg.locator('input[type="range"][aria-label="Caster angle, deg (A)"]').is_disabled()
     pg.screenshot(path=str(ARTIFACTS / "stability-bicycle-1440.png"), full_page=True)
     ctx.close()

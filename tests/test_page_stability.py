@@ -12,6 +12,7 @@ from motodyn_core.tables import KMH, response_columns, stability_columns, to_csv
 from tests.conftest import app, chart, download, no_exception, trace
 
 PAGE = "pages/stability.py"
+SHAPES, RESPONSE = "Mode shapes", "Response to a push on the handlebar"
 
 
 def ducati():
@@ -30,6 +31,13 @@ def table(at) -> dict:
 @pytest.fixture(scope="module")
 def page():
     at = app(PAGE)
+    no_exception(at)
+    return at
+
+
+def view(name: str):
+    at = app(PAGE)
+    at.radio(key="stab_view").set_value(name).run()
     no_exception(at)
     return at
 
@@ -62,7 +70,8 @@ def test_table_of_critical_speeds(page):
     assert float(rows["weave: least damping ratio above that speed"]["A"]) > 0
 
 
-def test_mode_shapes_and_words(page):
+def test_mode_shapes_and_words():
+    page = view(SHAPES)
     fig = chart(page, "stab_shapes")
     m = sharp.modes(ducati(), [100 * KMH])
     ref = stab.mode_shape(m, "wobble", reference="steer")
@@ -76,7 +85,8 @@ def test_mode_shapes_and_words(page):
     assert "**Weave**" in text and "**Wobble**" in text and "**Capsize**" in text
 
 
-def test_response_shows_countersteering(page):
+def test_response_shows_countersteering():
+    page = view(RESPONSE)
     fig = chart(page, "stab_resp")
     t = stab.time_grid(5.0, 0.01)
     res = sharp.steer_torque_response(ducati(), 60 * KMH, stab.pulse(t, 10.0, 0.2), t)
@@ -107,6 +117,7 @@ def test_sliders_edit_the_setup():
     no_exception(at)
     c = at.session_state["setup_A"].chassis
     assert (math.degrees(c.caster), c.front_relaxation_length, c.rear_cg_from_rear) == pytest.approx((24.0, 0.3, 0.55))
+    at.radio(key="stab_view").set_value(RESPONSE).run()
     at.slider(key="stab_pulse").set_value(0.5).run()
     at.slider(key="stab_motorcycle_torque").set_value(-10.0).run()
     no_exception(at)
@@ -126,7 +137,10 @@ def test_overlay_b_and_difference_column():
     row = rows["wobble becomes unstable at (km/h)"]
     assert float(row["B - A"]) == pytest.approx(float(row["B"]) - float(row["A"]), abs=0.011)
     assert float(row["B"]) != float(row["A"])
+    assert "stab_csv_locus_B" in " ".join(b.proto.id for b in at.get("download_button"))
+    at.radio(key="stab_view").set_value(RESPONSE).run()
     assert "stab_csv_resp_B" in " ".join(b.proto.id for b in at.get("download_button"))
+    assert [t["line"]["dash"] for t in chart(at, "stab_resp")["data"] if t["yaxis"] == "y"] == [None, "dash"]
 
 
 def test_benchmark_bicycle():
