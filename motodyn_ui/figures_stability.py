@@ -24,6 +24,8 @@ COORD_COLOURS = {"roll": "#1f77b4", "steer": "#d62728", "yaw": "#2ca02c", "later
 STABLE_FILL = "rgba(44,160,44,0.10)"
 #: Real parts below this are left off the locus's default view (tyre-lag roots reach -340 1/s). [1/s]
 REAL_FLOOR = -20.0
+#: Every how many speeds the complex plane has a marker coloured by speed, and the other roots a dot.
+PLANE_EVERY, OTHER_EVERY = 8, 4
 
 
 def _dash(k: int):
@@ -86,25 +88,30 @@ def locus_figure(loci: dict, records: dict | None = None) -> dict:
                 data.append(dict(type="scatter", x=v, y=freq, mode="lines", name=group, legendgroup=group,
                                  showlegend=False, line=line, xaxis="x3", yaxis="y3",
                                  hovertemplate=f"{group}<br>%{{x:.0f}} km/h: %{{y:.2f}} Hz<extra></extra>"))
+            # the branch as a line in the mode's colour, every PLANE_EVERY-th speed a marker coloured by speed:
+            # a few dozen SVG markers instead of one per speed (the browser's drawing sets the latency)
+            data.append(dict(type="scatter", x=re, y=im, mode="lines", name=group, legendgroup=group,
+                             showlegend=False, xaxis="x2", yaxis="y2", line=line, hoverinfo="skip"))
             sym = MODE_SYMBOLS.get(name, "circle") + ("" if k == 0 else "-open")
-            data.append(dict(type="scatter", x=re[::2], y=im[::2], mode="markers", name=group,
+            e = slice(None, None, PLANE_EVERY)
+            data.append(dict(type="scatter", x=re[e], y=im[e], mode="markers", name=group,
                              legendgroup=group, showlegend=False, xaxis="x2", yaxis="y2",
-                             marker=dict(color=v[::2], coloraxis="coloraxis", symbol=sym, size=6,
-                                         line=dict(width=1, color=col)),
-                             customdata=v[::2],
+                             marker=dict(color=v[e], coloraxis="coloraxis", symbol=sym, size=8),
+                             customdata=v[e],
                              hovertemplate=f"{group}<br>%{{x:.3f}} %{{y:+.2f}}i 1/s at %{{customdata:.0f}} km/h"
                                            "<extra></extra>"))
         other = np.char.startswith(modes.labels, modes.rules.other) & (modes.eigenvalues.imag >= 0)
         if other.any():
-            rows, cols = np.nonzero(other[::2])
-            w = modes.eigenvalues[::2][rows, cols]
+            e = slice(None, None, OTHER_EVERY)
+            rows, cols = np.nonzero(other[e])
+            w = modes.eigenvalues[e][rows, cols]
             group = f"{label}: other modes (tyre lag, fast steer)"
             marker = dict(color=OTHER_COLOUR, size=3, symbol="circle" if k == 0 else "circle-open")
-            data.append(dict(type="scatter", x=v[::2][rows], y=w.real, mode="markers", name=group,
+            data.append(dict(type="scatter", x=v[e][rows], y=w.real, mode="markers", name=group,
                              legendgroup=group, marker=marker, xaxis="x", yaxis="y",
                              hovertemplate=f"{group}<br>%{{x:.0f}} km/h: %{{y:.2f}} 1/s<extra></extra>"))
             osc = w.imag > 0
-            data.append(dict(type="scatter", x=v[::2][rows][osc], y=w.imag[osc] / (2 * math.pi), mode="markers",
+            data.append(dict(type="scatter", x=v[e][rows][osc], y=w.imag[osc] / (2 * math.pi), mode="markers",
                              name=group, legendgroup=group, showlegend=False, marker=marker, xaxis="x3",
                              yaxis="y3", hovertemplate=f"{group}<br>%{{x:.0f}} km/h: %{{y:.2f}} Hz<extra></extra>"))
     allre = np.concatenate(reals) if reals else np.zeros(1)

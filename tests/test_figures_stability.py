@@ -27,15 +27,17 @@ def test_locus_of_the_bicycle():
     fig = fs.locus_figure({"bike": modes}, {"bike": bike_record()})
     go.Figure(fig)                                      # every property checked against Plotly's schema
     weave = [t for t in fig["data"] if t["name"] == "bike: weave"]
-    real, freq, plane = weave                           # real part, frequency, complex plane
+    real, freq, plane, speeds = weave                   # real part, frequency, complex plane, speed markers
     track = modes.mode("weave", real_pair=True)
     assert np.allclose(real["y"], track.real)
     # Table 2 at 5 m/s: -0.77534188219585 +- 4.46486771378823 i
     assert real["y"][50] == pytest.approx(-0.77534188219585, abs=1e-10)
     assert freq["y"][50] == pytest.approx(4.46486771378823 / (2 * math.pi), abs=1e-10)
     assert np.isnan(freq["y"][:6]).all() and np.isfinite(freq["y"][7:]).all()   # a real pair below v_d
-    assert np.allclose(plane["marker"]["color"], V[::2] * 3.6)
-    assert plane["marker"]["coloraxis"] == "coloraxis" and plane["y"][25] == pytest.approx(4.46486771378823)
+    assert plane["y"][50] == pytest.approx(4.46486771378823) and plane["x"][50] == real["y"][50]
+    every = fs.PLANE_EVERY
+    assert np.allclose(speeds["marker"]["color"], V[::every] * 3.6)
+    assert speeds["marker"]["coloraxis"] == "coloraxis" and np.allclose(speeds["x"], real["y"][::every])
     lines = [s["x0"] for s in fig["layout"]["shapes"] if s["type"] == "line" and s["xref"] == "x"]
     assert lines == pytest.approx([4.29238253634111 * 3.6, 6.02426201538837 * 3.6])
     stable = fig["layout"]["shapes"][0]
