@@ -16,10 +16,12 @@ from motodyn_core.tables import KMH, stability_record
 
 _CACHE = dict(max_entries=128, ttl=1800, show_spinner=False, hash_funcs={Setup: repr})
 #: Speeds of the plotted root locus.
-LOCUS_POINTS = 200
+LOCUS_POINTS = 150
 #: The summary's range: 0-300 km/h, from 0.5 m/s for the motorcycle (its tyre lag divides by
 #: the speed). [m/s]
 SUMMARY_MIN_MOTORCYCLE, SUMMARY_MAX = 0.5, 300.0 * KMH
+#: Speeds of the summary's grid (2 km/h apart for the motorcycle).
+SUMMARY_POINTS = 200
 #: Named modes of each machine, in display order.
 MODES = {"motorcycle": ("weave", "wobble", "capsize"), "bicycle": ("weave", "capsize", "castering")}
 #: Coordinate each mode's shape is given per unit of: the one a rider feels the mode in.
@@ -71,8 +73,8 @@ def _crossings(setup, grid, *, rounds: int = 3, points: int = 16) -> dict:
     part through zero, real-pair parents counted), found by bracketing on the grid, then ``rounds``
     subdivisions of every bracket into ``points`` speeds, all modes' brackets in one stacked
     eigenproblem per round (a scalar root finder makes a dozen single-speed calls per mode), and a
-    final linear interpolation: the bracket shrinks by (points - 1)^rounds, from 0.28 m/s to
-    8e-5 m/s, and the interpolation's error is of the order of its square. [m/s]
+    final linear interpolation: the bracket shrinks by (points - 1)^rounds, from 0.42 m/s to
+    1.2e-4 m/s, and the interpolation's error is of the order of its square. [m/s]
     """
     names = [r.name for r in grid.rules.rules]
     out, brackets = {}, {}
@@ -104,16 +106,16 @@ def summary(setup: Setup | None) -> dict:
     """:func:`motodyn_core.tables.stability_record` over 0-300 km/h.
 
     The bicycle's critical speeds are :func:`motodyn_core.whipple.critical_speeds` (exact
-    characteristic-polynomial roots); the motorcycle's are :func:`_crossings` on a 300-speed
+    characteristic-polynomial roots); the motorcycle's are :func:`_crossings` on the summary's
     grid, which costs a tenth of :func:`motodyn_core.sharp.critical_speeds` (Brent's method on
     single-speed eigenproblems) and agrees with it to 1e-6 m/s (tests/test_page_stability.py).
     """
     if setup is None:
-        modes = _modes(setup, np.linspace(0.0, SUMMARY_MAX, 400))
+        modes = _modes(setup, np.linspace(0.0, SUMMARY_MAX, 2 * SUMMARY_POINTS))
         c = whipple.critical_speeds(params(setup), SUMMARY_MAX, grid=500)
         crit = {"weave": c.weave, "capsize": c.capsize, "wobble": None}
     else:
-        modes = _modes(setup, np.linspace(SUMMARY_MIN_MOTORCYCLE, SUMMARY_MAX, 300))
+        modes = _modes(setup, np.linspace(SUMMARY_MIN_MOTORCYCLE, SUMMARY_MAX, SUMMARY_POINTS))
         crit = _crossings(setup, modes)
     return stability_record(modes, crit)
 

@@ -20,7 +20,7 @@ def ducati():
 
 
 def default_speeds():
-    return np.linspace(5.0 * KMH, 300.0 * KMH, 200)     # as the page: km/h times KMH
+    return np.linspace(5.0 * KMH, 300.0 * KMH, 150)     # as the page: km/h times KMH
 
 
 def table(at) -> dict:
@@ -65,7 +65,8 @@ def test_table_of_critical_speeds(page):
     assert rows["weave becomes stable at (km/h)"]["A"] == f"{crit.weave * 3.6:.2f}"
     assert rows["capsize becomes unstable at (km/h)"]["A"] == f"{crit.capsize * 3.6:.2f}"
     assert rows["wobble becomes unstable at (km/h)"]["A"] == f"{crit.wobble * 3.6:.2f}"
-    wobble = sharp.modes(ducati(), np.linspace(0.5, 300 / 3.6, 300)).mode("wobble")
+    from motodyn_ui import cached_stability as cs
+    wobble = sharp.modes(ducati(), np.linspace(0.5, 300 * KMH, cs.SUMMARY_POINTS)).mode("wobble")
     assert rows["wobble: least damping ratio"]["A"] == f"{wobble.damping_ratio.min():.2f}"
     assert float(rows["weave: least damping ratio above that speed"]["A"]) > 0
 
@@ -153,7 +154,7 @@ def test_benchmark_bicycle():
     assert rows["capsize becomes unstable at (km/h)"][col] == f"{6.02426201538837 * 3.6:.2f}"
     assert not any(r.startswith("wobble") for r in rows)
     fig = chart(at, "stab_locus")
-    v = np.linspace(0.0, 40.0 * KMH, 200)
+    v = np.linspace(0.0, 40.0 * KMH, 150)
     ref = whipple.modes(whipple.BENCHMARK, v)
     assert np.allclose(trace(fig, "Benchmark bicycle: castering")["y"], ref.mode("castering").real)
     assert at.slider(key="stab_caster.A").proto.disabled
@@ -182,7 +183,7 @@ def test_table_crossings_are_the_core_critical_speeds(damping, caster_deg, relax
     s = dataclasses.replace(s, chassis=dataclasses.replace(s.chassis, steering_damping=damping,
                                                            caster=math.radians(caster_deg),
                                                            front_relaxation_length=relax))
-    grid = sharp.modes(sharp.from_setup(s), np.linspace(cs.SUMMARY_MIN_MOTORCYCLE, cs.SUMMARY_MAX, 300))
+    grid = sharp.modes(sharp.from_setup(s), np.linspace(cs.SUMMARY_MIN_MOTORCYCLE, cs.SUMMARY_MAX, cs.SUMMARY_POINTS))
     got = cs._crossings(s, grid)
     ref = sharp.critical_speeds(sharp.from_setup(s), cs.SUMMARY_MIN_MOTORCYCLE, cs.SUMMARY_MAX)
     for name in ("weave", "capsize", "wobble"):
