@@ -110,7 +110,10 @@ if view == VIEWS[0]:
                     "wobble_least_damping_speed_kmh": "wobble: least damping at (km/h)"}
             if bike:
                 rows = {key: text for key, text in rows.items() if not key.startswith("wobble")}
-            page.table(page.compare_table({_label(a): {key: r[key] for key in rows} for a, r in records.items()}, rows))
+            # A Markdown table: a few dozen cells, cheaper for the browser to redraw than st.dataframe's grid
+            df = page.compare_table({_label(a): {key: r[key] for key in rows} for a, r in records.items()}, rows)
+            st.markdown("| | " + " | ".join(df.columns) + " |\n|:--|" + "--:|" * len(df.columns) + "\n"
+                        + "".join(f"| {i} | " + " | ".join(df.loc[i]) + " |\n" for i in df.index))
             st.caption("Damping ratio: -real part / |eigenvalue| (1 for a decaying real root, 0 on the edge of "
                        "stability, negative when growing). \"not reached\": no such speed in the range. "
                        + ("The bicycle's range starts at 0 km/h." if bike else

@@ -24,8 +24,12 @@ def default_speeds():
 
 
 def table(at) -> dict:
-    df = at.dataframe[0].value
-    return {row: dict(df.loc[row]) for row in df.index}
+    """The critical-speed table (Markdown): {row label: {column: cell text}}."""
+    md = [m.value for m in at.markdown if m.value.startswith("| |")]
+    assert len(md) == 1, "no critical-speed table"
+    lines = [[c.strip() for c in line.strip("|").split("|")] for line in md[0].splitlines()]
+    head, body = lines[0][1:], lines[2:]
+    return {row[0]: dict(zip(head, row[1:])) for row in body}
 
 
 @pytest.fixture(scope="module")
@@ -173,7 +177,7 @@ def test_setup_the_model_cannot_use():
     assert "rear_roll_inertia" in at.error[0].value
     names = [t["name"] for t in chart(at, "stab_locus")["data"]]
     assert "A: wobble" in names and not any(n.startswith("B:") for n in names)
-    assert "nan" not in " ".join(str(v) for v in at.dataframe[0].value.to_numpy().ravel()).lower()
+    assert "nan" not in str(table(at)).lower()
 
 
 @pytest.mark.parametrize("damping, caster_deg, relax", [(6.8, 27.0, 0.244), (3.0, 23.0, 0.3), (20.0, 30.0, 0.15)])
