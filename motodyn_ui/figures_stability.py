@@ -15,7 +15,7 @@ import math
 import numpy as np
 from plotly.subplots import make_subplots
 
-from .figures import DEG, KMH, _figure, _layout, decimate_index
+from .figures import DEG, KMH, NARROW, _figure, _layout, decimate_index
 
 MODE_COLOURS = {"weave": "#1f77b4", "wobble": "#d62728", "capsize": "#2ca02c", "castering": "#9467bd"}
 MODE_SYMBOLS = {"weave": "circle", "wobble": "diamond", "capsize": "square", "castering": "triangle-up"}
@@ -170,6 +170,17 @@ def locus_figure(loci: dict, records: dict | None = None) -> dict:
     lay["coloraxis"] = dict(colorscale="Viridis", cmin=vmin, cmax=vmax,
                             colorbar=dict(title=dict(text="km/h", side="top"), x=1.0, xanchor="left", y=0.5,
                                           len=0.7, thickness=10, tickfont=dict(size=10)))
+    # On a phone the three panels stack (motodyn_ui.plot applies the patch below NARROW px)
+    column = {"xaxis": (0.72, 1.0), "xaxis3": (0.40, 0.66), "xaxis2": (0.0, 0.30)}
+    narrow = {"height": 1100, "margin": dict(l=55, r=60, t=70, b=150),
+              "coloraxis": {"colorbar": dict(lay["coloraxis"]["colorbar"], y=0.15, len=0.3)}}   # merged one level deep
+    for ax, (y0, y1) in column.items():
+        narrow[ax] = {"domain": [0.0, 1.0], **({"showticklabels": True} if ax == "xaxis" else {})}
+        narrow["y" + ax[1:]] = {"domain": [y0, y1]}
+    titles = [dict(a, x=0.5, y=y1) for a, (y0, y1) in zip(grid["annotations"], [column["xaxis"], column["xaxis2"],
+                                                                                column["xaxis3"]])]
+    narrow["annotations"] = titles + notes
+    lay.setdefault("meta", {}).setdefault("narrow", []).append({"below": NARROW, "layout": narrow})
     return _figure(data, lay)
 
 
@@ -247,6 +258,15 @@ def shape_figure(shapes: dict, wheelbase: dict, speed_kmh: float) -> dict:
                                  marker=dict(size=[0, 9], color=COORD_COLOURS.get(c, "#444")),
                                  text=["", f"{label}: {text[i]}"], hoverinfo="text"))
     lay["annotations"] = notes
+    # On a phone the panels stack, one per row (motodyn_ui.plot applies the patch below NARROW px)
+    row = 1.0 / n
+    narrow = {"height": 140 + 330 * n, "margin": dict(l=30, r=30, t=80, b=80)}
+    for j in range(n):
+        top = 1.0 - j * row
+        narrow["polar" if j == 0 else f"polar{j + 1}"] = {"domain": {"x": [0.15, 0.85],
+                                                                    "y": [top - row + 0.03, top - 0.11]}}
+    narrow["annotations"] = [dict(a, x=0.5, y=1.0 - j * row - 0.10) for j, a in enumerate(notes)]
+    lay.setdefault("meta", {}).setdefault("narrow", []).append({"below": NARROW, "layout": narrow})
     return _figure(data, lay)
 
 

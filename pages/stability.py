@@ -8,7 +8,7 @@ from motodyn_core import ValidationError
 from motodyn_core.tables import KMH, mode_shape_columns, response_columns, stability_columns
 from motodyn_ui import cached_stability as cs
 from motodyn_ui import figures_stability as fs
-from motodyn_ui import page, state
+from motodyn_ui import page, plot, state
 
 page.header("Stability", "Linear stability of the machine at constant speed: the Sharp 1971 motorcycle (8 states: "
                          "lateral, yaw, roll, steer and the tyres' lagging side forces) built from setup A or B, or "
@@ -89,8 +89,9 @@ if view == VIEWS[0]:
     loci = per_machine("root locus", lambda s: cs.locus(s, lo, hi))
     records = per_machine("critical speeds", cs.summary)
     if loci:
-        page.chart(fs.locus_figure({_label(a): m for a, m in loci.items()},
-                                   {_label(a): r for a, r in records.items()}), key="stab_locus", where=slot)
+        fig = fs.locus_figure({_label(a): m for a, m in loci.items()}, {_label(a): r for a, r in records.items()})
+        page.chart(plot.named(fig, "stability-root-locus", [_setup_name(a) for a in loci], machine),
+                   key="stab_locus", where=slot)
     top.slider("Speed range (km/h)", *lim["range"][0], step=1.0, key=k(f"{pre}_range", lim["range"][1]))
     with below:
         st.caption("Real part > 0: the mode grows (unstable); the green band is stable. The complex plane shows the "
@@ -127,8 +128,9 @@ elif view == VIEWS[1]:
     shape_ms = max(shape_kmh * KMH, 0.0 if bike else 0.5)
     shapes = per_machine("mode shapes", lambda s: cs.shapes(s, shape_ms))
     if shapes:
-        page.chart(fs.shape_figure({_label(a): sh for a, sh in shapes.items()},
-                                   {_label(a): cs.wheelbase(machines[a]) for a in shapes}, shape_kmh),
+        fig = fs.shape_figure({_label(a): sh for a, sh in shapes.items()},
+                              {_label(a): cs.wheelbase(machines[a]) for a in shapes}, shape_kmh)
+        page.chart(plot.named(fig, "stability-mode-shapes", [_setup_name(a) for a in shapes], machine),
                    key="stab_shapes", where=slot)
     top.slider("Speed for the mode shapes (km/h)", *lim["shape"][0], step=1.0,
                key=k(f"{pre}_shape_speed", lim["shape"][1]))
@@ -148,8 +150,9 @@ else:
     resp_ms = resp_kmh * KMH
     responses = per_machine("response", lambda s: cs.response(s, resp_ms, torque, pulse))
     if responses:
-        page.chart(fs.response_figure({_label(a): r for a, r in responses.items()}, pulse), key="stab_resp",
-                   where=slot)
+        fig = fs.response_figure({_label(a): r for a, r in responses.items()}, pulse)
+        page.chart(plot.named(fig, "stability-response", [_setup_name(a) for a in responses], machine),
+                   key="stab_resp", where=slot)
     with top:
         a, b, c = st.columns(3)
         a.slider("Speed for the response (km/h)", *lim["resp"][0], step=1.0,
@@ -178,6 +181,8 @@ with sliders_slot:
         st.info("The benchmark bicycle's 25 parameters are fixed (Meijaard et al. 2007, Table 1); the sliders "
                 "below edit the motorcycle's setups.")
     st.markdown(f"**What matters for stability** (sliders edit setup {which})")
+    if not bike:
+        plot.edit_b_note(which)
     s1, s2, s3, s4 = st.columns(4)
     with s1:
         state.bound(st.slider, f"Caster angle, deg ({which})", "chassis.caster", key="stab_caster",

@@ -117,3 +117,18 @@ def test_words_mirror_with_the_torque(torque):
 
 def test_words_without_torque():
     assert "runs straight" in fs.countersteering_words(_moto_response(0.0), 0.0, 0.2)
+
+
+def test_narrow_variants_stack_the_panels():
+    """Below NARROW px the locus's three panels and the three mode shapes are laid out one per row."""
+    fig = fs.locus_figure({"bike": whipple.modes(BIKE, V)}, {"bike": bike_record()})
+    patch = next(v["layout"] for v in fig["layout"]["meta"]["narrow"] if v["below"] == fs.NARROW)
+    spans = sorted(patch[f"yaxis{i}"]["domain"] for i in ("", "2", "3"))
+    assert all(a[1] < b[0] for a, b in zip(spans, spans[1:]))                    # no two panels overlap
+    assert all(patch[f"xaxis{i}"]["domain"] == [0.0, 1.0] for i in ("", "2", "3"))
+    m = whipple.modes(BIKE, [5.0])
+    shapes = {n: whipple.mode_shape(BIKE, m, n) for n in ("weave", "capsize", "castering")}
+    fig = fs.shape_figure({"bike": shapes}, {"bike": BIKE.w}, 18.0)
+    patch = next(v["layout"] for v in fig["layout"]["meta"]["narrow"] if v["below"] == fs.NARROW)
+    spans = sorted(patch[k]["domain"]["y"] for k in ("polar", "polar2", "polar3"))
+    assert all(a[1] < b[0] for a, b in zip(spans, spans[1:]))
