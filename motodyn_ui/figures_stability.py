@@ -264,7 +264,7 @@ def shape_figure(shapes: dict, wheelbase: dict, speed_kmh: float) -> dict:
     for j in range(n):
         top = 1.0 - j * row
         narrow["polar" if j == 0 else f"polar{j + 1}"] = {"domain": {"x": [0.15, 0.85],
-                                                                    "y": [top - row + 0.03, top - 0.11]}}
+                                                                    "y": [top - row + 0.03, top - 0.15]}}
     narrow["annotations"] = [dict(a, x=0.5, y=1.0 - j * row - 0.10) for j, a in enumerate(notes)]
     lay.setdefault("meta", {}).setdefault("narrow", []).append({"below": NARROW, "layout": narrow})
     return _figure(data, lay)
