@@ -180,7 +180,8 @@ def _stability_machine(args):
     try:
         return "motorcycle", _sharp.from_setup(setup), setup.name
     except ValidationError as exc:
-        raise ValidationError(f"setup {setup.name!r} cannot be used by the motorcycle model: {exc}") from None
+        raise ValidationError(f"setup {setup.name!r} cannot be used by the motorcycle model: "
+                              f"{exc}") from None
 
 
 def _stability_speeds(args, kind: str) -> np.ndarray:
@@ -356,7 +357,8 @@ def build_parser() -> argparse.ArgumentParser:
     k.set_defaults(func=_cmd_tracks)
 
     st = sub.add_parser("stability", help="eigenvalues and modes against speed as CSV (or --critical JSON)")
-    st.add_argument("--speeds", metavar="START:STOP:STEP", help="forward speeds [m/s]: list or start:stop:step")
+    st.add_argument("--speeds", metavar="START:STOP:STEP",
+                    help="forward speeds [m/s]: list or start:stop:step")
     st.add_argument("--critical", action="store_true",
                     help="weave, capsize and wobble speeds in the --speeds range as JSON")
     _machine_flags(st)
@@ -364,7 +366,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     rs = sub.add_parser("response", help="response to a steering-torque pulse as CSV")
     rs.add_argument("--speed", type=float, required=True, help="forward speed [m/s]")
-    rs.add_argument("--torque", type=float, required=True, help="pulse amplitude, positive turns the bar right [N m]")
+    rs.add_argument("--torque", type=float, required=True,
+                    help="pulse amplitude, positive turns the bar right [N m]")
     rs.add_argument("--duration", type=float, required=True, help="pulse duration [s]")
     rs.add_argument("--start", type=float, default=0.0, help="pulse start [s]")
     rs.add_argument("--time", type=float, default=5.0, help="simulated time [s]")

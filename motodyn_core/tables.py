@@ -16,7 +16,8 @@ from .turning import TurningResult
 from .units import KMH, RPM
 
 __all__ = ["acceleration_columns", "turning_columns", "gearing_columns", "metrics_record",
-           "stability_columns", "stability_record", "response_columns", "mode_shape_columns", "to_csv", "KMH"]
+           "stability_columns", "stability_record", "response_columns", "mode_shape_columns",
+           "to_csv", "KMH"]
 
 
 def acceleration_columns(run: AccelerationRun) -> dict:
@@ -231,7 +232,7 @@ def mode_shape_columns(shapes: dict) -> dict:
     cols = {k: [] for k in ("speed_ms", "mode", "coordinate", "unit", "reference", "magnitude",
                             "phase_deg", "real_1s", "imag_rads")}
     for name, sh in shapes.items():
-        n, c = np.shape(sh.magnitude)
+        n = np.shape(sh.magnitude)[0]
         for j, coord in enumerate(sh.coordinates):
             cols["speed_ms"].append(np.asarray(sh.speeds, dtype=float))
             cols["mode"].append(np.full(n, name))
