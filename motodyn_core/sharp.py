@@ -269,10 +269,10 @@ def _speeds(speed) -> tuple[np.ndarray, bool]:
                               allowed="a scalar or 1-D array")
     bad = ~np.isfinite(u) | (u <= 0)
     if bad.any():
-        x = u[np.flatnonzero(bad)[0]]
+        x = float(u[np.flatnonzero(bad)[0]])
         raise ValidationError(
             f"speed = {x!r} m/s is out of range: allowed (0, inf) m/s, finite (the tyres' "
-            "relaxation lag divides by the speed)", field="speed", value=float(x), unit="m/s",
+            "relaxation lag divides by the speed)", field="speed", value=x, unit="m/s",
             allowed="(0, inf) m/s, finite")
     return u, scalar
 
