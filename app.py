@@ -16,6 +16,8 @@ pages = [
     st.Page("pages/acceleration.py", title="Acceleration", icon=":material/speed:"),
     st.Page("pages/gearing.py", title="Gearing", icon=":material/settings:"),
     st.Page("pages/cornering.py", title="Cornering", icon=":material/turn_right:"),
+    st.Page("pages/braking.py", title="Braking", icon=":material/do_not_step:"),
+    st.Page("pages/laptime.py", title="Lap time", icon=":material/timer:"),
     st.Page("pages/setups.py", title="Setups A and B", icon=":material/tune:"),
     st.Page("pages/errata.py", title="Thesis errata", icon=":material/fact_check:"),
 ]

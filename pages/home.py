@@ -32,5 +32,7 @@ st.page_link("pages/tyre.py", label="Tyre calculator: size code to dimensions (t
 st.page_link("pages/acceleration.py", label="Acceleration: Figures 20 and 21, launch metrics (1.2-1.8)")
 st.page_link("pages/gearing.py", label="Gearing: speed and thrust per gear, sprocket changes and grids")
 st.page_link("pages/cornering.py", label="Cornering: Figures 26-33, roll and steer sweeps (2.1-2.3)")
+st.page_link("pages/braking.py", label="Braking: deceleration, distance and tyre loads, both brakes and front only")
+st.page_link("pages/laptime.py", label="Lap time: real circuits, speed and time along the lap, the g-g diagram")
 st.page_link("pages/setups.py", label="Setups A and B: edit every value, JSON download and upload, links")
 st.page_link("pages/errata.py", label="Thesis errata: as published next to corrected")

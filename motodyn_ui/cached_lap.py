@@ -1,0 +1,83 @@
+"""Cached lap-time calls, shared by all sessions, and the lap and braking pages' CSV columns.
+
+Cached only where measured slow on this project's 2-core machine: one lap (30-150 ms), the
+g-g envelope at a few speeds (about 5-30 ms, drawn on every rerun of the lap page) and the
+sprocket grid scored by lap time (0.5-3 s). A braking run (about 5 ms) and a shipped circuit
+(``tracks.load_track`` keeps its own cache) are not cached here. Setups and options are
+frozen dataclasses hashed by their ``repr``; a track by its name, line, spacing and the bytes
+of its curvature (its ``repr`` shortens long arrays, so it cannot tell two tracks apart).
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+import numpy as np
+import streamlit as st
+
+from motodyn_core import Setup
+from motodyn_core.braking import BrakeRun
+from motodyn_core.envelope import EnvelopeOptions, gg_envelope
+from motodyn_core.laptime import Lap, LapOptions, lap, lap_times_for_sprockets
+from motodyn_core.setup import RPM
+from motodyn_core.tables import KMH
+from motodyn_core.tracks import Track, track_from_csv
+
+
+def _track_key(track: Track) -> tuple:
+    return (track.name, track.line, track.step, track.length, track.smoothing,
+            hashlib.blake2b(track.curvature.tobytes(), digest_size=16).hexdigest())
+
+
+_HASH = {Setup: repr, LapOptions: repr, EnvelopeOptions: repr, Track: _track_key}
+_CACHE = dict(max_entries=64, ttl=1800, show_spinner=False, hash_funcs=_HASH)
+
+
+@st.cache_data(**_CACHE)
+def lap_of(setup: Setup, track: Track, options: LapOptions) -> Lap:
+    """One closed lap (:func:`motodyn_core.laptime.lap`, three equal sectors)."""
+    return lap(setup, track, options)
+
+
+@st.cache_data(**_CACHE)
+def envelope(setup: Setup, speeds: tuple, options: EnvelopeOptions):
+    """The g-g boundary at each speed of ``speeds`` [m/s] (:func:`motodyn_core.envelope.gg_envelope`)."""
+    return gg_envelope(setup, np.asarray(speeds, dtype=float), n=121, options=options)
+
+
+@st.cache_data(max_entries=16, ttl=1800, show_spinner=False)
+def uploaded_track(data: bytes, name: str) -> Track:
+    """A user's track CSV (:func:`motodyn_core.tracks.track_from_csv`, 1 m stations)."""
+    return track_from_csv(data, name=name)
+
+
+@st.cache_data(max_entries=16, ttl=1800, show_spinner=False, hash_funcs=_HASH)
+def sprocket_grid_lap_time(setup: Setup, track: Track, fronts: tuple, rears: tuple,
+                           options: LapOptions | None = None) -> dict:
+    """The front x rear sprocket grid scored by lap time on one track, in one batched solve.
+
+    Returns
+    -------
+    dict
+        ``front``, ``rear``: tooth counts, shape (nf, nr); ``lap_time``: lap time [s], shape
+        (nf, nr) (:func:`motodyn_core.laptime.lap_times_for_sprockets`).
+    """
+    f, r = np.asarray(fronts, dtype=int), np.asarray(rears, dtype=int)
+    times = lap_times_for_sprockets(setup, track, f, r, options)
+    front, rear = np.meshgrid(f, r, indexing="ij")
+    return {"front": front, "rear": rear, "lap_time": times}
+
+
+def lap_columns(res: Lap) -> dict:
+    """The lap's traces with the column names of ``python -m motodyn_core lap``."""
+    return {"distance_m": res.distance, "speed_kmh": res.speed / KMH, "gear": res.gear,
+            "engine_rpm": res.engine_speed / RPM, "lean_deg": np.degrees(res.lean),
+            "long_accel_ms2": res.long_accel, "lat_accel_ms2": res.lat_accel, "limit": res.limit,
+            "time_s": res.time, "curvature_1pm": res.curvature}
+
+
+def brake_columns(run: BrakeRun) -> dict:
+    """A braking run with the column names of ``python -m motodyn_core brake``."""
+    return {"time_s": run.time, "speed_kmh": run.speed / KMH, "deceleration_ms2": run.deceleration,
+            "distance_m": run.distance, "front_load_N": run.front_load, "rear_load_N": run.rear_load,
+            "limit": run.limit}
