@@ -6,10 +6,13 @@ this edge only (km/h, g, seconds as m:ss), long traces decimated, setup A solid 
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 
 import numpy as np
 from plotly.colors import sample_colorscale
+from plotly.subplots import make_subplots
 
 from motodyn_core.braking import BrakeRun
 from motodyn_core.envelope import GGEnvelope
@@ -125,23 +128,32 @@ def track_map_figure(track: Track, res: Lap | None, colour_by: str = "speed", ti
         # The start marker carries the colour bar of the bands.
         start["marker"].update(color=[float(v[0])], colorscale="Viridis", cmin=lo, cmax=hi, showscale=True,
                                line=dict(color="black", width=2),
-                               colorbar=dict(title=dict(text="km/h"), thickness=12, len=0.8))
+                               colorbar=dict(title=dict(text="km/h", side="right"), orientation="h", thickness=10,
+                                             len=0.9, y=-0.08, yanchor="top", dtick=50, tickangle=0))
     data.append(start)
+    # Every kilometre along the line, to find the speed chart's distances on the map.
+    km = np.arange(1000.0, track.length, 1000.0)
+    data.append(dict(type="scatter", x=np.interp(km, track.s, track.x), y=np.interp(km, track.s, track.y),
+                     mode="markers+text", text=[f"{d / 1000:.0f} km" for d in km], textposition="top right",
+                     textfont=dict(size=11, color="#444"), name="every km", showlegend=False,
+                     marker=dict(symbol="circle-open", size=7, color="#444"), hoverinfo="skip"))
     # The direction of travel: an arrow along the first 3 % of the lap.
     j = min(track.n - 1, max(1, int(0.03 * track.n)))
-    span = max(float(np.ptp(track.x)), float(np.ptp(track.y)))
-    pad = 0.04 * span
-    lay = _layout(title or "Track map", 480, hovermode="closest", margin=dict(l=50, r=20, t=60, b=40),
+    pad = 0.04 * max(float(np.ptp(track.x)), float(np.ptp(track.y)))
+    lay = _layout(title or "Track map", 460, hovermode="closest", margin=dict(l=60, r=20, t=50, b=60),
+                  showlegend=colour_by == "limit" and res is not None,
                   legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"),
                   annotations=[dict(x=float(track.x[j]), y=float(track.y[j]), ax=float(track.x[0]),
                                     ay=float(track.y[0]), xref="x", yref="y", axref="x", ayref="y", text="",
                                     showarrow=True, arrowhead=3, arrowsize=1.5, arrowwidth=1.5)],
-                  xaxis=dict(title=dict(text="x (m)"), range=[float(track.x.min()) - pad,
-                                                              float(track.x.max()) + pad], constrain="domain"),
-                  yaxis=dict(title=dict(text="y (m)"), scaleanchor="x", scaleratio=1, constrain="domain",
-                             range=[float(track.y.min()) - pad, float(track.y.max()) + pad]))
-    if colour_by == "limit" and res is not None:
+                  # Equal scales: Plotly widens whichever range the figure's shape leaves room for.
+                  xaxis=dict(range=[float(track.x.min()) - pad, float(track.x.max()) + pad], constrain="range",
+                             showgrid=False, zeroline=False, ticksuffix=" m"),
+                  yaxis=dict(range=[float(track.y.min()) - pad, float(track.y.max()) + pad], constrain="range",
+                             scaleanchor="x", scaleratio=1, showgrid=False, zeroline=False, ticksuffix=" m"))
+    if lay["showlegend"]:
         lay["margin"]["b"] = 90
+        lay["height"] = 540
     return _figure(data, lay)
 
 
@@ -164,8 +176,8 @@ def speed_figure(laps: dict[str, Lap]) -> dict:
         x, y = decimate(s, dt, DISTANCE_POINTS)
         data.append(_line(x, y, "B - A time", "#333", axis=2, decim=False, fill="tozeroy",
                           fillcolor="rgba(120,120,120,0.2)"))
-        lay = _layout("Speed along the lap, and the time B gains (below 0) or loses (above 0)", 560,
-                      (2, 1, ("speed (km/h)", "B - A time (s)"), 0.1, 0.12))
+        lay = _layout("Speed and time along the lap", 560,
+                      (2, 1, ("speed (km/h)", "B - A time (s): below 0 B gains"), 0.1, 0.12))
         lay["xaxis"].update(matches="x2", showticklabels=False)
         lay["xaxis2"]["title"] = dict(text="distance (m)")
         lay["yaxis2"]["zeroline"] = True
@@ -207,10 +219,10 @@ def gg_figure(laps: dict[str, Lap], envelopes: dict[str, GGEnvelope], gravity: f
                          mode="markers", name=f"{label}: lap points",
                          marker=dict(color=COLOURS.get(label, "#444"), size=4, opacity=0.5),
                          hovertemplate="lateral %{x:.2f} g, longitudinal %{y:.2f} g<extra></extra>"))
-    lay = _layout("g-g diagram: the lap's accelerations inside the envelope", 480, hovermode="closest",
+    lay = _layout("g-g diagram", 480, hovermode="closest",
                   margin=dict(l=60, r=20, t=60, b=110),
-                  xaxis=dict(title=dict(text="lateral acceleration (g), left turns positive"), zeroline=True),
-                  yaxis=dict(title=dict(text="longitudinal acceleration (g)"), zeroline=True, scaleanchor="x",
+                  xaxis=dict(title=dict(text="lateral (g), left turns > 0"), zeroline=True),
+                  yaxis=dict(title=dict(text="longitudinal (g)"), zeroline=True, scaleanchor="x",
                              scaleratio=1))
     return _figure(data, lay)
 
@@ -256,7 +268,14 @@ def lap_grid_figure(grid: dict, track_label: str) -> dict:
 
 # ---------------------------------------------------------------- braking
 
-BRAKE_PANELS = ("speed against distance", "deceleration", "tyre loads")
+BRAKE_PANELS = ("speed (km/h)", "deceleration (m/s²)", "tyre loads (N)")
+
+
+@functools.lru_cache(maxsize=None)
+def _braking_layout() -> dict:
+    """Two panels side by side over one full-width panel: readable at a phone's width too."""
+    return make_subplots(rows=2, cols=2, specs=[[{}, {}], [{"colspan": 2}, None]], subplot_titles=BRAKE_PANELS,
+                         horizontal_spacing=0.1, vertical_spacing=0.18).layout.to_plotly_json()
 
 
 def braking_figure(runs: dict[tuple[str, bool], BrakeRun]) -> dict:
@@ -283,14 +302,16 @@ def braking_figure(runs: dict[tuple[str, bool], BrakeRun]) -> dict:
         data.append(_line(run.time, run.rear_load, f"{label} rear load", light.get(label, "#999"), axis=3,
                           dash=dash, group=f"rear{label}", show=(label, "rear") not in shown))
         shown |= {(label, "front"), (label, "rear")}
-    lay = _layout("Braking in a straight line (solid: both brakes, dotted: front brake only)", 430,
-                  (1, 3, BRAKE_PANELS, 0.07, 0.1), hovermode="closest")
+    lay = _layout("Braking in a straight line", 640, hovermode="closest", **copy.deepcopy(_braking_layout()))
+    # Units in the panel titles, none on the y axes: a y title beside the right-hand panel would
+    # run into the left one at a phone's width.
+    for title in lay["annotations"]:
+        title["font"] = dict(size=13)
     lay["xaxis"]["title"] = dict(text="distance (m)")
-    lay["yaxis"].update(title=dict(text="speed (km/h)"), rangemode="tozero")
     lay["xaxis2"]["title"] = dict(text="time (s)")
-    lay["yaxis2"].update(title=dict(text="deceleration (m/s²)"), rangemode="tozero")
     lay["xaxis3"]["title"] = dict(text="time (s)")
-    lay["yaxis3"].update(title=dict(text="load (N)"), rangemode="tozero")
+    for ax in ("yaxis", "yaxis2", "yaxis3"):
+        lay[ax]["rangemode"] = "tozero"
     return _figure(data, lay)
 
 

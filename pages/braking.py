@@ -42,9 +42,9 @@ with controls:
               help="0 for a stop to rest; must be below the start speed")
     c2.slider("Friction coefficient μ", 0.3, 1.6, step=0.05, key="brake_mu")
     c2.checkbox("Also the front brake alone", key="brake_front_only")
-    c2.checkbox("Engine braking (front-only stops)", key="brake_engine",
-                help="A closed-throttle drag torque of 25 N m at the crankshaft through the gear in use; with both "
-                     "brakes the tyres' grip is already all used")
+    c2.checkbox("Engine braking", key="brake_engine",
+                help="A closed-throttle drag torque of 25 N m at the crankshaft through the gear in use. It changes "
+                     "only front-brake-only stops: with both brakes the tyres' grip is already all used.")
     with c3:
         state.bound(st.slider, f"Rear frame CG height, m ({which})", "chassis.rear_cg_height", key="brake_cgh",
                     min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
@@ -60,7 +60,7 @@ if runs:
     labels = sorted({lab for lab, _ in runs})
     records = {lab: figures_lap.braking_record(runs[(lab, False)], runs.get((lab, True))) for lab in labels}
     with notes:
-        st.caption("Without drag and rolling resistance the distance is V²/(2a) and the time V/a; here both help, "
+        st.caption("Solid: both brakes; dotted: the front brake alone. Without drag and rolling resistance the distance is V²/(2a) and the time V/a; here both help, "
                    "so the stop is a little shorter.")
     st.subheader("Stops")
     page.table(page.compare_table(records))

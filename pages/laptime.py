@@ -18,6 +18,7 @@ CUSTOM = "custom"
 CIRCUITS = {info.id: info.name for info in tracks.list_tracks()} | {CUSTOM: "Your own track (CSV upload)"}
 LINES = {"race": "race line", "centre": "centre line"}
 COLOUR_BY = {"speed": "speed", "limit": "what limits the speed"}
+MAP_TITLES = {"speed": "Speed of setup A", "limit": "What limits setup A"}
 
 
 def load_upload() -> None:
@@ -34,11 +35,10 @@ def load_upload() -> None:
 
 
 # Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn after the
-# charts into the containers above and between them; each control takes the key read (and kept) here.
-choose, notes = st.container(), st.container()
-row1 = st.columns([2, 3])
-controls = st.container()
-row2 = st.columns([2, 3])
+# charts into the containers above them; each control takes the key read (and kept) here.
+choose, controls, notes = st.container(), st.container(), st.container()
+row1 = st.columns(2)
+row2 = st.container()
 circuit, line = v("lap_track", "sepang"), v("lap_line", "race")
 colour_by, mu, lean = v("lap_colour", "speed"), v("lap_mu", 1.2), v("lap_lean", 56.0)
 custom = st.session_state.get("_lap_custom")
@@ -59,40 +59,42 @@ if circuit != CUSTOM or custom:
     computed = page.compute_or_last(f"lap_{circuit}", run_laps, "Cannot run this lap")
 if computed:
     track, options, setups, laps = computed
-    where = CIRCUITS[circuit] if circuit != CUSTOM else f"your track {track.name}"
-    with row1[0]:
-        above_map = st.container()
-        page.chart(figures_lap.track_map_figure(
-            track, laps["A"], colour_by, f"{where}: {COLOUR_BY[colour_by]}, setup A"), key="lap_map")
-    page.chart(figures_lap.speed_figure(laps), key="lap_speed", where=row1[1])
+    page.chart(figures_lap.track_map_figure(track, laps["A"], colour_by, MAP_TITLES[colour_by]), key="lap_map",
+               where=row1[0])
     envelopes = {lab: cached_lap.envelope(s, tuple(x / 3.6 for x in (80.0, 160.0, 240.0)), options)
                  for lab, s in setups.items()}
-    page.chart(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity), key="lap_gg", where=row2[0])
-    above_map.radio("Colour the map by", list(COLOUR_BY), format_func=COLOUR_BY.get, horizontal=True,
-                    key="lap_colour")
+    page.chart(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity), key="lap_gg", where=row1[1])
+    page.chart(figures_lap.speed_figure(laps), key="lap_speed", where=row2)
 
 with choose:
-    c1, c2, c3 = st.columns([2, 2, 3])
+    c1, c2, c3 = st.columns(3)
     c1.selectbox("Circuit", list(CIRCUITS), format_func=CIRCUITS.get, key="lap_track")
     c2.radio("Line", list(LINES), format_func=LINES.get, horizontal=True, key="lap_line",
              disabled=circuit == CUSTOM, help="TUMFTM's race line (a minimum-curvature line for a car) or the "
                                               "centre of the track")
+    c3.radio("Colour the map by", list(COLOUR_BY), format_func=COLOUR_BY.get, horizontal=True, key="lap_colour")
     if circuit == CUSTOM:
-        c3.file_uploader("Track CSV: columns x_m, y_m in metres, in the direction of travel, closed "
+        st.file_uploader("Track CSV: columns x_m, y_m in metres, in the direction of travel, closed "
                          "(optional w_tr_right_m, w_tr_left_m)", type=["csv", "txt"], key="lap_upload",
                          on_change=load_upload)
 with notes:
     if circuit == CUSTOM and not custom:
         st.info("Upload a track as CSV to run a lap on it.")
     if computed:
+        times = [f"**{lab}** {figures_lap.lap_time_text(r.lap_time)}" for lab, r in laps.items()]
+        if len(laps) == 2:
+            gain = laps["B"].lap_time - laps["A"].lap_time
+            times.append(f"B {'loses' if gain > 0 else 'gains'} **{abs(gain):.3f} s**")
         if circuit == CUSTOM:
-            st.caption(f"Your track {track.name}: {track.length:.0f} m, {track.direction}, {track.corner_count} "
-                       f"corners found, stations every {track.step:.3f} m.")
+            where = (f"Your track {track.name}: {track.length:.0f} m, {track.direction}, {track.corner_count} "
+                     f"corners found, stations every {track.step:.3f} m.")
         else:
             info = tracks.TRACKS[circuit]
-            st.caption(f"{info.name}, {info.layout}: {track.length:.0f} m on the {LINES[line]}, {track.direction}, "
-                       f"{track.corner_count} corners found ({info.published_corners} numbered turns); three "
-                       f"sectors of equal length (the source has no timing lines).")
+            where = (f"{info.name}, {info.layout}: {track.length:.0f} m on the {LINES[line]}, {track.direction}, "
+                     f"{track.corner_count} corners found ({info.published_corners} numbered turns); three sectors "
+                     "of equal length (the source has no timing lines).")
+        st.markdown("Lap time: " + ", ".join(times))
+        st.caption(where)
         for lab, res in laps.items():
             if not res.converged:
                 st.warning(f"Setup {lab}: the lap did not close within {res.iterations} passes; its time is "
@@ -113,21 +115,20 @@ with controls:
     with s3:
         state.bound(st.slider, f"Rear frame CG height, m ({which})", "chassis.rear_cg_height", key="lap_cgh",
                     min_value=0.4, max_value=0.9, step=0.005, format="%.3f")
-    with s4:
         st.slider("Friction coefficient μ (both setups)", 0.6, 1.6, step=0.05, key="lap_mu")
+    with s4:
         st.slider("Lean limit, deg (both setups)", 40.0, 65.0, step=1.0, key="lap_lean",
                   help="Largest roll of the motorcycle (ground clearance, the tyre's edge)")
 
 if computed:
-    with row2[1]:
-        st.subheader("Lap")
-        page.table(page.compare_table({lab: figures_lap.summary_record(r) for lab, r in laps.items()},
-                                      figures_lap.SUMMARY_LABELS))
-        st.subheader("Sectors")
-        page.table(page.compare_table({lab: figures_lap.sector_record(r) for lab, r in laps.items()}))
-        for lab, res in laps.items():
-            page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: cached_lap.lap_columns(res),
-                              what="lap", variant=f"{track.name}-{track.line}", setup_name=setups[lab].name,
-                              key=f"lap_csv_{lab}")
+    st.subheader("Lap")
+    page.table(page.compare_table({lab: figures_lap.summary_record(r) for lab, r in laps.items()},
+                                  figures_lap.SUMMARY_LABELS))
+    st.subheader("Sectors")
+    page.table(page.compare_table({lab: figures_lap.sector_record(r) for lab, r in laps.items()}))
+    for lab, res in laps.items():
+        page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: cached_lap.lap_columns(res),
+                          what="lap", variant=f"{track.name}-{track.line}", setup_name=setups[lab].name,
+                          key=f"lap_csv_{lab}")
     if circuit != CUSTOM:
         st.caption(tracks.CREDIT)

@@ -94,7 +94,8 @@ def test_track_map_speed_bands_hold_their_speeds():
 
 def test_track_map_without_a_lap():
     fig = go.Figure(figures_lap.track_map_figure(RACE, None))
-    assert [tr.name for tr in fig.data] == ["line", "start (s = 0)"]
+    assert [tr.name for tr in fig.data] == ["line", "start (s = 0)", "every km"]
+    assert list(fig.data[2].text) == ["1 km", "2 km", "3 km"]          # a 3.9 km line
 
 
 def test_speed_figure_one_and_two_setups():
