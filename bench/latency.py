@@ -44,7 +44,7 @@ SLIDERS_JS = """() => Array.from(document.querySelectorAll('[data-testid="stMain
   .filter(e => !e.disabled).map(e => e.getAttribute('aria-label'))"""
 
 #: Pages measured (path, charts to wait for on arrival).
-PAGES = [("acceleration", 1), ("gearing", 1), ("cornering", 1), ("errata", 1), ("laptime", 3), ("braking", 1)]
+PAGES = [("acceleration", 1), ("gearing", 1), ("cornering", 1), ("errata", 1), ("laptime", 2), ("braking", 1)]
 
 
 def _rest_after_presses(page, label: str, presses: int) -> float:

@@ -17,7 +17,7 @@ v = state.value
 CUSTOM = "custom"
 CIRCUITS = {info.id: info.name for info in tracks.list_tracks()} | {CUSTOM: "Your own track (CSV upload)"}
 LINES = {"race": "race line", "centre": "centre line"}
-COLOUR_BY = {"speed": "speed", "limit": "what limits the speed"}
+VIEWS = {"speed": "map: speed", "limit": "map: what limits the speed", "gg": "g-g diagram"}
 MAP_TITLES = {"speed": "Speed of setup A", "limit": "What limits setup A"}
 
 
@@ -37,10 +37,10 @@ def load_upload() -> None:
 # Charts first (see motodyn_ui.page): the controls' values are read here, the controls drawn after the
 # charts into the containers above them; each control takes the key read (and kept) here.
 choose, controls, notes = st.container(), st.container(), st.container()
-row1 = st.columns(2)
-row2 = st.container()
+speed_row = st.container()
+left, right = st.columns(2)
 circuit, line = v("lap_track", "sepang"), v("lap_line", "race")
-colour_by, mu, lean = v("lap_colour", "speed"), v("lap_mu", 1.2), v("lap_lean", 56.0)
+view, mu, lean = v("lap_view", "speed"), v("lap_mu", 1.2), v("lap_lean", 56.0)
 custom = st.session_state.get("_lap_custom")
 
 
@@ -59,20 +59,25 @@ if circuit != CUSTOM or custom:
     computed = page.compute_or_last(f"lap_{circuit}", run_laps, "Cannot run this lap")
 if computed:
     track, options, setups, laps = computed
-    page.chart(figures_lap.track_map_figure(track, laps["A"], colour_by, MAP_TITLES[colour_by]), key="lap_map",
-               where=row1[0])
-    envelopes = {lab: cached_lap.envelope(s, tuple(x / 3.6 for x in (80.0, 160.0, 240.0)), options)
-                 for lab, s in setups.items()}
-    page.chart(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity), key="lap_gg", where=row1[1])
-    page.chart(figures_lap.speed_figure(laps), key="lap_speed", where=row2)
+    page.chart(figures_lap.speed_figure(laps), key="lap_speed", where=speed_row)
+    # One view at a time beside the table: each chart drawn costs the browser a redraw on every slider move.
+    with left:
+        above = st.container()
+        if view == "gg":
+            envelopes = {lab: cached_lap.envelope(s, tuple(x / 3.6 for x in (80.0, 160.0, 240.0)), options)
+                         for lab, s in setups.items()}
+            page.chart(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity), key="lap_gg")
+        else:
+            page.chart(figures_lap.track_map_figure(track, laps["A"], view, MAP_TITLES[view]), key="lap_map")
+        above.radio("View", list(VIEWS), format_func=VIEWS.get, horizontal=True, key="lap_view",
+                    label_visibility="collapsed")
 
 with choose:
-    c1, c2, c3 = st.columns(3)
+    c1, c2 = st.columns(2)
     c1.selectbox("Circuit", list(CIRCUITS), format_func=CIRCUITS.get, key="lap_track")
     c2.radio("Line", list(LINES), format_func=LINES.get, horizontal=True, key="lap_line",
              disabled=circuit == CUSTOM, help="TUMFTM's race line (a minimum-curvature line for a car) or the "
                                               "centre of the track")
-    c3.radio("Colour the map by", list(COLOUR_BY), format_func=COLOUR_BY.get, horizontal=True, key="lap_colour")
     if circuit == CUSTOM:
         st.file_uploader("Track CSV: columns x_m, y_m in metres, in the direction of travel, closed "
                          "(optional w_tr_right_m, w_tr_left_m)", type=["csv", "txt"], key="lap_upload",
@@ -121,14 +126,13 @@ with controls:
                   help="Largest roll of the motorcycle (ground clearance, the tyre's edge)")
 
 if computed:
-    st.subheader("Lap")
-    page.table(page.compare_table({lab: figures_lap.summary_record(r) for lab, r in laps.items()},
-                                  figures_lap.SUMMARY_LABELS))
-    st.subheader("Sectors")
-    page.table(page.compare_table({lab: figures_lap.sector_record(r) for lab, r in laps.items()}))
-    for lab, res in laps.items():
-        page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: cached_lap.lap_columns(res),
-                          what="lap", variant=f"{track.name}-{track.line}", setup_name=setups[lab].name,
-                          key=f"lap_csv_{lab}")
+    with right:
+        # st.table: the browser re-renders a small HTML table faster than a data grid (measured).
+        st.table(page.compare_table({lab: figures_lap.summary_record(r) | figures_lap.sector_record(r)
+                                     for lab, r in laps.items()}, figures_lap.SUMMARY_LABELS))
+        for lab, res in laps.items():
+            page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: cached_lap.lap_columns(res),
+                              what="lap", variant=f"{track.name}-{track.line}", setup_name=setups[lab].name,
+                              key=f"lap_csv_{lab}")
     if circuit != CUSTOM:
         st.caption(tracks.CREDIT)

@@ -56,16 +56,18 @@ def check_layout(pg) -> None:
 def test_lap_page_at_each_width(browser, width):
     url, ctx, pg = new_page(browser, width)
     try:
-        open_page(pg, url, "laptime", 3)
+        open_page(pg, url, "laptime", 2)
         check_layout(pg)
         assert pg.get_by_text("TUMFTM racetrack-database").count() == 1
         pg.screenshot(path=str(ARTIFACTS / f"lap_{width}.png"))
-        pg.get_by_text("what limits the speed").click()
-        pg.wait_for_function("() => Array.from(document.querySelectorAll('.js-plotly-plot')[0]._fullData)"
-                             ".some(t => t.name === 'lean limit')", timeout=60000)
-        settle(pg)
-        check_layout(pg)
-        pg.locator(".js-plotly-plot").first.screenshot(path=str(ARTIFACTS / f"lap_map_limit_{width}.png"))
+        for view, name, trace in (("map: what limits the speed", "limit", "lean limit"),
+                                  ("g-g diagram", "gg", "A: lap points")):
+            pg.get_by_text(view).click()
+            pg.wait_for_function(f"""() => Array.from(document.querySelectorAll('.js-plotly-plot')).some(
+                g => g._fullData && g._fullData.some(t => t.name === {trace!r}))""", timeout=60000)
+            settle(pg)
+            check_layout(pg)
+            pg.locator(".js-plotly-plot").nth(1).screenshot(path=str(ARTIFACTS / f"lap_{name}_{width}.png"))
     finally:
         ctx.close()
 
@@ -84,10 +86,10 @@ def test_braking_page_at_each_width(browser, width):
 def test_lap_slider_redraws_the_charts_and_an_uploaded_track_runs(browser):
     url, ctx, pg = new_page(browser, 1440)
     try:
-        open_page(pg, url, "laptime", 3)
-        before = chart_data(pg, 1)
+        open_page(pg, url, "laptime", 2)
+        before = chart_data(pg, 0)
         press_and_wait(pg, slider(pg, "Rear sprocket (A)"), "ArrowRight")
-        assert chart_data(pg, 1) != before
+        assert chart_data(pg, 0) != before
         check_layout(pg)
         pg.locator('[data-testid="stSelectbox"]').first.click()
         pg.get_by_role("option", name="Your own track (CSV upload)").click()
@@ -97,7 +99,7 @@ def test_lap_slider_redraws_the_charts_and_an_uploaded_track_runs(browser):
         pg.get_by_text("Your track BrandsHatch:").wait_for(timeout=60000)
         settle(pg)
         check_layout(pg)
-        assert pg.locator(".js-plotly-plot").count() == 3
+        assert pg.locator(".js-plotly-plot").count() == 2
         pg.screenshot(path=str(ARTIFACTS / "lap_upload_1440.png"))
     finally:
         ctx.close()

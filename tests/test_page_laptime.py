@@ -26,8 +26,14 @@ def cli_out(*argv) -> str:
     return out.getvalue()
 
 
-def table(at, i: int):
-    return at.dataframe[i].value
+def table(at):
+    """The lap and sector table: rows by label, columns A (, B, B - A)."""
+    return at.table[0].value
+
+
+def sectors(at):
+    df = table(at)
+    return df[df.index.str.startswith("S")]
 
 
 def test_defaults_match_the_core_and_the_cli():
@@ -38,11 +44,10 @@ def test_defaults_match_the_core_and_the_cli():
     x, y = decimate(ref.distance, ref.speed * 3.6, DISTANCE_POINTS)
     assert np.allclose(speed["x"], x) and np.allclose(speed["y"], y)
     assert lap_time_text(ref.lap_time) in speed["name"] == f"A: {S.name} (2:24.652)"
-    summary = table(at, 0)
+    summary = table(at)
     assert summary.loc["lap time (m:s)", "A"] == "2:24.652"
     assert float(summary.loc["top speed (km/h)", "A"]) == pytest.approx(ref.top_speed * 3.6, abs=0.005)
-    sectors = table(at, 1)
-    assert [float(t) for t in sectors["A"]] == pytest.approx(list(ref.sector_times), abs=0.005)
+    assert [float(t) for t in sectors(at)["A"]] == pytest.approx(list(ref.sector_times), abs=0.005)
     # The download is what `python -m motodyn_core lap` prints for the same lap.
     assert download(at, "lap_csv_A").rstrip("\n") == cli_out("lap", "--track", "sepang", "--line", "race").rstrip("\n")
     captions = " ".join(c.value for c in at.caption)
@@ -50,8 +55,11 @@ def test_defaults_match_the_core_and_the_cli():
     assert "OpenStreetMap contributors, ODbL" in captions
     m = chart(at, "lap_map")
     assert m["layout"]["yaxis"]["scaleanchor"] == "x" and m["layout"]["yaxis"]["scaleratio"] == 1
+    at.radio(key="lap_view").set_value("gg").run()
+    no_exception(at)
     gg = chart(at, "lap_gg")
-    assert [t["name"] for t in gg["data"]][-1] == "A: lap points"
+    assert [t["name"] for t in gg["data"]] == ["A: envelope at 80 km/h", "A: envelope at 160 km/h",
+                                               "A: envelope at 240 km/h", "A: lap points"]
 
 
 def test_sliders_edit_the_setup_and_the_options_change_the_lap():
@@ -66,9 +74,9 @@ def test_sliders_edit_the_setup_and_the_options_change_the_lap():
     at.slider(key="lap_lean").set_value(50.0).run()
     no_exception(at)
     slow = lap(s44, track, LapOptions(friction_coefficient=1.0, lean_limit=math.radians(50.0)))
-    assert table(at, 0).loc["lap time (m:s)", "A"] == lap_time_text(slow.lap_time)
+    assert table(at).loc["lap time (m:s)", "A"] == lap_time_text(slow.lap_time)
     assert slow.lap_time > lap(s44, track).lap_time
-    assert float(table(at, 0).loc["largest lean (deg)", "A"]) <= 50.0
+    assert float(table(at).loc["largest lean (deg)", "A"]) <= 50.0
 
 
 def test_setup_b_overlaid_with_the_time_it_gains():
@@ -84,12 +92,12 @@ def test_setup_b_overlaid_with_the_time_it_gains():
     assert [t.get("line", {}).get("dash") for t in fig["data"][:2]] == [None, "dash"]
     delta = trace(fig, "B - A time")
     assert delta["y"][-1] == pytest.approx(lb.lap_time - la.lap_time, abs=1e-9) and lb.lap_time < la.lap_time
-    summary = table(at, 0)
+    summary = table(at)
     assert float(summary.loc["lap time (s)", "B - A"]) == pytest.approx(lb.lap_time - la.lap_time, abs=0.005)
     assert summary.loc["lap time (m:s)", "B - A"] == ""          # a text has no difference
-    sectors = table(at, 1)
-    assert [float(t) for t in sectors["B - A"]] == pytest.approx(list(lb.sector_times - la.sector_times), abs=0.006)
+    assert [float(t) for t in sectors(at)["B - A"]] == pytest.approx(list(lb.sector_times - la.sector_times), abs=0.006)
     assert download(at, "lap_csv_B").startswith("distance_m,speed_kmh,gear")
+    at.radio(key="lap_view").set_value("gg").run()
     assert {t["name"] for t in chart(at, "lap_gg")["data"]} >= {"A: lap points", "B: lap points"}
 
 
@@ -97,10 +105,10 @@ def test_circuit_line_and_the_map_coloured_by_limit():
     at = app(PAGE)
     at.selectbox(key="lap_track").set_value("brands-hatch").run()
     at.radio(key="lap_line").set_value("centre").run()
-    at.radio(key="lap_colour").set_value("limit").run()
+    at.radio(key="lap_view").set_value("limit").run()
     no_exception(at)
     ref = lap(S, tracks.load_track("brands-hatch", "centre"))
-    assert table(at, 0).loc["lap time (m:s)", "A"] == lap_time_text(ref.lap_time)
+    assert table(at).loc["lap time (m:s)", "A"] == lap_time_text(ref.lap_time)
     assert lap_time_text(ref.lap_time).startswith("1:50.2")         # docs/model/laptime.md 5: 1:50.24
     names = {t["name"] for t in chart(at, "lap_map")["data"]}
     assert {LIMIT_NAMES[n] for n in set(ref.limit)} <= names
@@ -118,7 +126,7 @@ def test_upload_a_track_and_a_bad_file_gets_the_cores_message():
     at.get("file_uploader")[0].set_value(("ring.csv", data, "text/csv")).run()
     no_exception(at)
     ref = lap(S, tracks.track_from_csv(data, name="ring"))
-    assert table(at, 0).loc["lap time (m:s)", "A"] == lap_time_text(ref.lap_time)
+    assert table(at).loc["lap time (m:s)", "A"] == lap_time_text(ref.lap_time)
     assert any(c.value.startswith("Your track ring:") for c in at.caption)
     assert not any("TUMFTM" in c.value for c in at.caption)       # the user's own data, not the shipped
     # A line that does not close: the core's message, and the last good track stays.
@@ -126,7 +134,7 @@ def test_upload_a_track_and_a_bad_file_gets_the_cores_message():
     at.get("file_uploader")[0].set_value(("open.csv", f"x_m,y_m\n{rows}\n".encode(), "text/csv")).run()
     no_exception(at)
     assert "open.csv was not loaded: track is not closed" in at.error[0].value
-    assert table(at, 0).loc["lap time (m:s)", "A"] == lap_time_text(ref.lap_time)
+    assert table(at).loc["lap time (m:s)", "A"] == lap_time_text(ref.lap_time)
     at.get("file_uploader")[0].set_value(("notes.csv", b"\xff\xfe not text", "text/csv")).run()
     assert "not UTF-8" in at.error[0].value
-    assert not any("nan" in str(v).lower() for v in table(at, 0).values.ravel())
+    assert not any("nan" in str(v).lower() for v in table(at).values.ravel())
