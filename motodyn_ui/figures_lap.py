@@ -30,7 +30,7 @@ LIMIT_NAMES = {"power": "power", "traction": "traction", "wheelie": "wheelie", "
 #: Speed bands of the map coloured by speed.
 SPEED_BANDS = 16
 #: Largest number of map stations drawn (every k-th station above it).
-MAP_POINTS = 2000
+MAP_POINTS = 1000
 #: Points per trace of the traces against distance (a full-width panel).
 DISTANCE_POINTS = 400
 #: Lap points drawn in the g-g diagram per setup.

@@ -63,7 +63,8 @@ if runs:
         st.caption("Solid: both brakes; dotted: the front brake alone. Without drag and rolling resistance the distance is V²/(2a) and the time V/a; here both help, "
                    "so the stop is a little shorter.")
     st.subheader("Stops")
-    page.table(page.compare_table(records))
+    # st.table: the browser re-renders a small HTML table faster than a data grid (measured).
+    st.table(page.compare_table(records))
     for (lab, front), run in runs.items():
         tag = "front-only" if front else "both"
         page.csv_download(f"Download stop {lab}, {'front brake only' if front else 'both brakes'} (CSV)",

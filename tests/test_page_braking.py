@@ -36,7 +36,7 @@ def test_defaults_both_brakes_and_front_only_from_100():
     closed = (1.2 + veh.rolling_coefficient) * veh.gravity \
         + 0.5 * veh.air_density * veh.drag_area * v0 ** 2 / mass_properties(S).mass
     assert decel["y"][0] == pytest.approx(closed, rel=1e-9)
-    df = at.dataframe[0].value
+    df = at.table[0].value
     assert float(df.loc["distance, both brakes (m)", "A"]) == pytest.approx(31.44, abs=0.005)
     assert df.loc["limited by, both brakes", "A"] == "grip" and df.loc["limited by, front only", "A"] == "front grip"
     assert download(at, "brake_csv_A_both") == cli_out("brake", "--from-kmh", "100")
@@ -53,7 +53,7 @@ def test_a_high_centre_of_gravity_lifts_the_rear_wheel():
     # Stoppie: a = g (p - b)/h (with rolling resistance), below mu g = 11.8 m/s^2.
     stoppie = s.vehicle.gravity * (s.vehicle.wheelbase - mp.cg_from_rear) / mp.cg_height
     assert stoppie < 1.2 * s.vehicle.gravity
-    df = at.dataframe[0].value
+    df = at.table[0].value
     assert df.loc["limited by, both brakes", "A"] == "stoppie"
     run = brake(s, 100 / 3.6)
     assert float(df.loc["distance, both brakes (m)", "A"]) == pytest.approx(run.total_distance, abs=0.005)
@@ -72,7 +72,7 @@ def test_speeds_friction_and_setup_b():
     no_exception(at)
     opts = BrakeOptions(friction_coefficient=1.45, engine_braking=True)
     runs = {lab: brake(s, 200 / 3.6, 60 / 3.6, front, opts) for lab, s in (("A", S), ("B", b)) for front in (False,)}
-    df = at.dataframe[0].value
+    df = at.table[0].value
     for lab, run in runs.items():
         assert float(df.loc["distance, both brakes (m)", lab]) == pytest.approx(run.total_distance, abs=0.005)
     assert float(df.loc["distance, both brakes (m)", "B - A"]) == pytest.approx(
