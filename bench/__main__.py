@@ -73,6 +73,20 @@ def bench_acceleration(repeats: int) -> None:
            grid < 0.5)
 
 
+def bench_laptime(repeats: int) -> None:
+    from motodyn_core.laptime import lap, lap_times_for_sprockets
+    from motodyn_core.tracks import load_track
+
+    s = ducati_848()
+    track = load_track("sepang", "centre", step=1.0)      # 5538 m, 1 m stations
+    one = median_time(lambda: lap(s, track), repeats)
+    record(f"lap time: one lap of Sepang ({track.length / 1e3:.1f} km, 1 m stations)", f"{one * 1e3:.0f} ms",
+           "< 100 ms", one < 0.1)
+    fronts, rears = np.arange(13, 18), np.arange(36, 49)
+    grid = median_time(lambda: lap_times_for_sprockets(s, track, fronts, rears), max(3, repeats // 5))
+    record("lap time: 5 x 13 sprocket grid on Sepang, batched", f"{grid:.2f} s", "< 2 s", grid < 2.0)
+
+
 def bench_import(repeats: int) -> None:
     code = "import time; t = time.perf_counter(); import motodyn_core; print(time.perf_counter() - t)"
     times = [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -106,6 +120,7 @@ def main(argv=None) -> int:
           "medians over repeats")
     bench_turning(repeats)
     bench_acceleration(repeats)
+    bench_laptime(repeats)
     bench_import(3 if args.quick else 7)
     if not args.no_browser:
         bench_browser(4 if args.quick else 12)
