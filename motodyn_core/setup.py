@@ -19,14 +19,10 @@ from typing import Any
 
 from .errors import ValidationError
 from .tyre import parse_tyre_code
+from .units import CV, RPM
 
 __all__ = ["Vehicle", "Published", "Engine", "Transmission", "Tyres", "Chassis", "Setup",
            "RPM", "CV", "SETUP_VERSION", "migrate_setup_dict", "setup_from_json", "setup_to_json"]
-
-#: One revolution per minute in rad/s.
-RPM = 2.0 * math.pi / 60.0
-#: One metric horsepower (CV) in W, as the thesis uses it (Table 2).
-CV = 735.5
 
 
 def _num(unit: str, lo: float, hi: float, doc: str, *, lo_open: bool = False,
@@ -182,9 +178,14 @@ class Published(_Params):
 class Engine(_Params):
     """Full-throttle power curve as breakpoints, linear in between (thesis 1.3, Table 1).
 
-    ``speeds`` are engine speeds [rad/s], strictly increasing; ``powers`` the power
-    at each [W]. Above the last breakpoint the last segment continues (the thesis
-    needs that, see MODEL.md section 2); the rev limiter caps the corrected model.
+    ``speeds`` are engine speeds [rad/s], strictly increasing; ``powers`` the power at each [W].
+    The curve must reach the rev limit (``rev_limit`` at most the last breakpoint), so the
+    corrected models, which stop the engine at the rev limit, never use power the curve does not
+    give. Outside the breakpoints (docs/model/rectilinear.md 2.2,
+    :func:`motodyn_core.driveline.engine_power`): below the first, the first breakpoint's torque is held; above the last, the last piece
+    continues down to zero power and no further (the thesis's results need Table 1's last piece
+    continued to about 14300 rpm); a model that would run the engine above the last breakpoint
+    of a curve whose last piece does not fall raises :class:`ValidationError`.
     """
 
     _section = "engine"
@@ -223,9 +224,16 @@ class Engine(_Params):
                      for i, v in enumerate(values))
 
     def _check(self) -> None:
-        if self.rev_limit <= self.speeds[0]:
-            self._fail("rev_limit", self.rev_limit, "rad/s", f"above {self.speeds[0]:g} rad/s",
+        lo, hi = self.speeds[0], self.speeds[-1]
+        allowed = f"above {lo:g} rad/s ({lo / RPM:.0f} rpm), at most {hi:g} rad/s ({hi / RPM:.0f} rpm)"
+        if self.rev_limit <= lo:
+            self._fail("rev_limit", self.rev_limit, "rad/s", allowed,
                        "the rev limit must lie above the first breakpoint")
+        if self.rev_limit > hi * (1.0 + 1e-12):
+            self._fail("rev_limit", self.rev_limit, "rad/s", allowed,
+                       f"the power curve ends at {hi / RPM:.0f} rpm, below the rev limit "
+                       f"{self.rev_limit / RPM:.0f} rpm; give the power at the rev limit "
+                       "(a breakpoint at or above it) or lower the limit")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -280,7 +288,13 @@ class Transmission(_Params):
         return self.rear_sprocket / self.front_sprocket
 
     def overall_ratio(self, gear: int) -> float:
-        """Engine revolutions per rear-wheel revolution in ``gear`` (1-based). [-]"""
+        """Engine revolutions per rear-wheel revolution in ``gear``. [-]
+
+        Parameters
+        ----------
+        gear : int
+            The gear, 1-based. [-]
+        """
         if not 1 <= gear <= len(self.gears):
             raise ValidationError(f"gear = {gear!r} does not exist: allowed 1 to {len(self.gears)}",
                                   field="gear", value=gear, allowed=f"1 to {len(self.gears)}")
@@ -462,6 +476,11 @@ def migrate_setup_dict(data: Any) -> Any:
 
     Anything that is not a version-1 document of that shape is returned unchanged, for
     :meth:`Setup.from_dict` to reject with its reason.
+
+    Parameters
+    ----------
+    data : object
+        A parsed setup document (normally a dict).
     """
     if not isinstance(data, dict) or "version" in data:
         if isinstance(data, dict) and data.get("version") not in (None, SETUP_VERSION):
@@ -501,7 +520,13 @@ def setup_from_json(text: str | bytes) -> Setup:
     Rejects, with a :class:`ValidationError` that says why: documents over
     :data:`MAX_JSON_BYTES`, bytes that are not UTF-8, malformed JSON, ``NaN`` or
     ``Infinity`` literals, deep nesting, wrong types, unknown or missing keys,
-    and every value out of range. Nothing in the document is evaluated.
+    and every value out of range. Nothing in the document is evaluated. Documents of an
+    earlier version are migrated (:func:`migrate_setup_dict`).
+
+    Parameters
+    ----------
+    text : str or bytes
+        The JSON document (bytes must be UTF-8).
     """
     if isinstance(text, (bytes, bytearray)):
         if len(text) > MAX_JSON_BYTES:
@@ -532,5 +557,12 @@ def setup_from_json(text: str | bytes) -> Setup:
 
 
 def setup_to_json(setup: Setup, *, indent: int | None = 2) -> str:
-    """Serialise a setup; floats are written with full precision, so the trip is exact."""
+    """Serialise a setup; floats are written with full precision, so the trip is exact.
+
+    Parameters
+    ----------
+    setup : Setup
+    indent : int or None
+        JSON indentation, None for one line. [characters]
+    """
     return json.dumps(setup.to_dict(), indent=indent, allow_nan=False)

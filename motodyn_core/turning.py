@@ -7,17 +7,18 @@ column and a row). Outputs have the broadcast shape.
 ``"published"`` -- :func:`turn_published`, the listing of 2.1.2 as printed, with
     delta as the input the listing calls ``l`` (MODEL.md 4).
 
-``"corrected"`` -- :func:`turn_corrected`, MODEL.md 5: force-per-radian tyre law
-    with the front camber, exact kinematic steering angle, radius without double
-    counting, the yaw-consistent front force, the product of inertia, roll balance
-    with wheel gyroscopics, fork offset from the trail, and the rider's torque from
-    the front assembly's balance about the steering axis. The sideslips
-    (lambda_f, lambda_r) are the two unknowns left once every equilibrium is
+``"corrected"`` -- :func:`turn_corrected`, docs/model/turning.md (MODEL.md 5 and its
+    errata): force-per-radian tyre laws with the front camber, the exact steered geometry (the
+    front contact is the lowest point of the steered, rolled front wheel), the whole machine
+    (rear frame with rider and front frame at its steered centre) in all six balances, the rear
+    frame's product of inertia, both wheels' full gyroscopic moments, the fork offset from the
+    trail, and the rider's torque from the front assembly's balance about the steering axis.
+    The sideslips (lambda_f, lambda_r) are the two unknowns left once every balance is
     substituted; they are found by Newton iterations on whole arrays.
 
-Coordinates (Tables 7-8): origin C at the turn centre, X along the rear frame's
-heading, Y towards the centre, Z as the thesis's Z_G = -h cos(phi) implies; in
-the torque computation vectors use z up. Positive roll and steer turn towards +Y.
+Coordinates (Tables 7-8): origin C at the turn centre, X along the rear frame's heading, Y towards
+the centre; Z_G as the thesis's Z_G = -h cos(phi) implies (z down). Inside the corrected model
+vectors use rear-contact axes with z up. Positive roll and steer turn towards +Y.
 
 Points outside the domain, or where no steady turn exists, are masked: ``valid``
 is False, ``reason`` says why, and their numbers are NaN.
@@ -31,7 +32,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from .errors import ValidationError
-from .machine import mass_properties
+from .machine import front_frame_centre, mass_properties
 from .setup import Setup
 
 __all__ = ["REASONS", "TurningResult", "turn_published", "turn_corrected", "turn", "turn_reference",
@@ -39,14 +40,18 @@ __all__ = ["REASONS", "TurningResult", "turn_published", "turn_corrected", "turn
 
 VARIANTS = ("published", "corrected")
 
-#: Why a point is masked, indexed by ``TurningResult.status`` (0: valid).
+#: Why a point is masked, indexed by ``TurningResult.status`` (0: valid). Indices are a public
+#: interface (append only). 3 is the published model's; 4 is no longer produced (the corrected
+#: model reports 5 where no solution is found, see docs/model/turning.md 5); 6 is the corrected
+#: model's lifted wheel.
 REASONS = ("",
            "roll angle must be between 0 and 90 degrees (0 is straight running: no turn)",
            "steering angle must be above 0 and within the steering lock",
            "no steady turn: the tyres' sideslips leave no positive turn radius",
            "no steady turn: the roll balance has no solution (centre of gravity past the turn centre)",
-           "no steady turn found: the solver did not converge")
-_ROLL, _STEER, _RADIUS, _BALANCE, _SOLVER = 1, 2, 3, 4, 5
+           "no steady turn found: the solver did not converge",
+           "no steady turn: a wheel lifts (its load would be negative)")
+_ROLL, _STEER, _RADIUS, _BALANCE, _SOLVER, _LIFT = 1, 2, 3, 4, 5, 6
 
 
 @dataclass(frozen=True)
@@ -74,7 +79,8 @@ class TurningResult:
     yaw_rate : ndarray
         Omega. [rad/s]
     cg_x, cg_y, cg_z : ndarray
-        X_G, Y_G, Z_G of Table 8. [m]
+        X_G, Y_G, Z_G of Table 8 (z down): the rear assembly's centre (published), the whole
+        machine's with the front frame at its steered centre (corrected). [m]
     drag : ndarray [N]
     front_load, rear_load : ndarray
         N_f, N_r. [N]
@@ -82,7 +88,9 @@ class TurningResult:
         F_sf, F_sr, positive towards the turn centre. [N]
     thrust : ndarray
         Driving force S that holds the speed. [N]
-    normal_trail : ndarray [m]
+    normal_trail : ndarray
+        Distance of the front contact from the steering axis, normal to the front wheel's
+        plane's line of the axis; positive behind the axis. [m]
     front_camber : ndarray
         beta. [rad]
     torque : ndarray
@@ -93,7 +101,8 @@ class TurningResult:
         gyroscopic moment, and the front assembly's weight and centrifugal force.
         Published: ``torque_tyre`` is M and the others are 0. [N m]
     iterations : int
-        Newton iterations used (0 for the closed-form published model).
+        Newton iterations used, summed over the fallback passes (0 for the closed-form
+        published model).
     """
 
     variant: str
@@ -240,56 +249,130 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
 
 # ---------------------------------------------------------------- corrected
 
-def _kinematics(c, phi, delta):
-    """Kinematic steering angle Delta and front camber beta (MODEL.md 5.4), exact."""
+def _geometry(setup: Setup, phi, delta) -> dict:
+    """The steered, rolled machine at every (phi, delta) (docs/model/turning.md 2).
+
+    Rear-frame axes with the origin at the rear contact: x along the rear frame's heading, y to
+    the left (towards the turn centre), z up; the machine is rolled by phi about x, towards +y.
+    The front frame is turned by delta about the steering axis, which meets the ground the
+    trail a ahead of the unsteered front contact, tilted back by the caster. The front wheel is
+    a thin disc; its contact point is its lowest point, put on the road (pitch is neglected).
+    """
+    c, p = setup.chassis, setup.vehicle.wheelbase
+    mp = mass_properties(setup)
+    rf, a = mp.front_wheel_radius, c.trail
     se, ce = math.sin(c.caster), math.cos(c.caster)
-    kin = np.arctan(np.sin(delta) * ce / (np.cos(phi) * np.cos(delta) - np.sin(phi) * np.sin(delta) * se))
-    beta = np.arcsin(np.clip(np.cos(delta) * np.sin(phi) + np.cos(phi) * np.sin(delta) * se, -1, 1))
-    return kin, beta
+    sd, cd, sp, cp = np.sin(delta), np.cos(delta), np.sin(phi), np.cos(phi)
+
+    def turned(vx, vy, vz):
+        # Rodrigues' rotation by delta about s0 = (-sin eps, 0, cos eps), then the roll.
+        dot = (-se * vx + ce * vz) * (1 - cd)
+        ux = vx * cd - ce * vy * sd - se * dot
+        uy = vy * cd + (ce * vx + se * vz) * sd
+        uz = vz * cd - se * vy * sd + ce * dot
+        return ux, uy * cp + uz * sp, -uy * sp + uz * cp
+
+    nx, ny, nz = turned(0.0, 1.0, 0.0)                     # front axle
+    wx, wy, _ = turned(-a, 0.0, rf)                        # wheel centre, from the axis point
+    wx = wx + p + a
+    cb = np.sqrt(nx * nx + ny * ny)                        # cos(beta)
+    xc = wx + rf * nz * nx / cb                            # lowest point of the disc
+    yc = wy + rf * nz * ny / cb
+    fx, fy, fz = front_frame_centre(c, p, delta)
+    return dict(phi=phi, cp=cp, kin=np.arctan2(-nx, ny), beta=np.arcsin(np.clip(-nz, -1, 1)),
+                nx=nx, ny=ny, nz=nz, xc=xc, yc=yc, sx=np.full_like(phi, -se), sy=ce * sp, sz=ce * cp,
+                xf=np.broadcast_to(fx, phi.shape), yf=fy * cp + fz * sp, zf=-fy * sp + fz * cp,
+                yr=c.rear_cg_height * sp, zr=c.rear_cg_height * cp)
 
 
-def _state(setup: Setup, phi, kin, lam_f, lam_r):
-    """Everything that follows from the sideslips by the equilibrium equations.
+def _take(arrays: dict, idx) -> dict:
+    """The per-point arrays at ``idx`` (constants as they are)."""
+    if idx.size == arrays["kin"].size:
+        return arrays
+    return {k: v[idx] if isinstance(v, np.ndarray) else v for k, v in arrays.items()}
 
-    Radius from geometry (5.4), yaw rate from the roll balance with gyroscopics
-    (5.6), F_sf from the yaw equation (5.2), F_sr from the Y equation.
+
+def _coefficients(setup: Setup, geo: dict) -> dict:
+    """What the balance needs of each point's geometry, computed once per point.
+
+    First moments of mass about the rear contact S_x, S_y, S_z (rear frame plus front frame at
+    its steered centre), the products sum(m z x), sum(m z y), and the wheels' gyroscopic factors.
     """
     c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
-    g, p, m, h, b = v.gravity, v.wheelbase, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
+    g, mr, mf, m = v.gravity, c.rear_mass, c.front_mass, mp.mass
+    xc, yc, kin = geo["xc"], geo["yc"], geo["kin"]
+    sk, ck = np.sin(kin), np.cos(kin)
+    smx = mr * c.rear_cg_from_rear + mf * geo["xf"]
+    smy = mr * geo["yr"] + mf * geo["yf"]
+    smz = mr * geo["zr"] + mf * geo["zf"]
+    ka = 0.5 * v.air_density * v.drag_area
+    return dict(
+        mass=m, scale=m * g, gravity=g, drag_factor=ka,
+        kin=kin, xc=xc, yc=yc, sk=sk, ck=ck, smx=smx, smy=smy, smz=smz,
+        qzx=mr * geo["zr"] * c.rear_cg_from_rear + mf * geo["zf"] * geo["xf"],
+        qzy=mr * geo["zr"] * geo["yr"] + mf * geo["zf"] * geo["yf"],
+        crx=c.rear_wheel_inertia * geo["cp"] / mp.rear_wheel_radius,
+        cfx=c.front_wheel_inertia * geo["nx"] / mp.front_wheel_radius,
+        cfy=c.front_wheel_inertia * geo["ny"] / mp.front_wheel_radius,
+        pxz=c.rear_product_inertia * geo["cp"], kz=ka * smz / m,
+        wnum=g * (yc * smx - xc * smy), yawarm=xc * ck + yc * sk,
+        camber_f=c.front_camber_stiffness * geo["beta"], camber_r=c.rear_camber_stiffness * geo["phi"])
+
+
+def _state(setup: Setup, k: dict, lam_f, lam_r, full: bool = False) -> dict:
+    """Everything that follows from the sideslips by the balance of the whole machine.
+
+    The radius from the front contact's velocity (its direction is the front wheel's heading
+    less lambda_f); Omega^2 and N_f from the roll and pitch balances (both linear in them);
+    F_sf from the yaw balance, F_sr from the lateral force balance; with ``full`` also N_f and
+    the thrust S (docs/model/turning.md 3).
+    """
+    m, g, ka = k["mass"], k["gravity"], k["drag_factor"]
+    xc, yc, smx, smy, smz = k["xc"], k["yc"], k["smx"], k["smy"], k["smz"]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        rcr = p / (np.tan(kin - lam_f) * np.cos(lam_r) + np.sin(lam_r))
-        xr = -rcr * np.sin(lam_r)
-        yr = -rcr * np.cos(lam_r)
-        xg, yg = b + xr, h * np.sin(phi) + yr
-        rg = -yg
-        r_front = np.hypot(p + xr, yr)
-        righting = np.cos(phi) * (m * h * rg + c.rear_wheel_inertia * rcr / mp.rear_wheel_radius
-                                  + c.front_wheel_inertia * r_front / mp.front_wheel_radius)
-        omega2 = m * g * h * np.sin(phi) / righting
-        speed2 = omega2 * rcr ** 2
-        fa = 0.5 * v.air_density * v.drag_area * speed2
-        fsf = (m * omega2 * (xr * yg - yr * xg) + fa * (yr - yg)) / (p * np.cos(kin))
-        fsr = m * omega2 * rg - fsf * np.cos(kin)
-    return dict(rcr=rcr, xr=xr, yr=yr, xg=xg, yg=yg, rg=rg, r_front=r_front, omega2=omega2,
-                fa=fa, fsf=fsf, fsr=fsr)
+        tn = np.tan(k["kin"] - lam_f)
+        slr, clr = np.sin(lam_r), np.cos(lam_r)
+        rcr = (xc + yc * tn) / (tn * clr + slr)
+        xr, d_r = -rcr * slr, rcr * clr
+        yr = -d_r
+        ahead = d_r - yc                                   # front contact's forward speed / Omega
+        d_f = ahead * k["ck"] + (xc + xr) * k["sk"]        # ... along the front wheel's heading
+        # Roll:  Omega^2 a1 + y_c N_f = g S_y;  pitch:  Omega^2 b1 - x_c N_f = -g S_x.
+        a1 = k["crx"] * d_r + k["cfy"] * d_f - yr * smz - k["qzy"]
+        r2 = rcr * rcr
+        b1 = xr * smz + k["qzx"] - k["kz"] * r2 - k["pxz"] - k["cfx"] * d_f
+        det = -(a1 * xc + yc * b1)
+        omega2 = k["wnum"] / det
+        fa = ka * omega2 * r2
+        fsf = -(omega2 * (yr * smx - xr * smy) + fa * smy / m) / k["yawarm"]
+        fsr = -fsf * k["ck"] - omega2 * (m * yr + smy)
+    st = dict(rcr=rcr, xr=xr, yr=yr, ahead=ahead, d_f=d_f, omega2=omega2, fa=fa, fsf=fsf, fsr=fsr)
+    if full:
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            st["nf"] = -g * (a1 * smx + b1 * smy) / det
+            st["thrust"] = fsf * k["sk"] - omega2 * (m * xr + smx) + fa
+    return st
 
 
-def _residual(setup, phi, kin, beta, lam_f, lam_r):
+def _residual(setup, k, lam_f, lam_r, full: bool = False):
     """Tyre-law residuals (K_lambda lambda + K_phi gamma - F_s) / (m g), and the state."""
     c = setup.chassis
-    st = _state(setup, phi, kin, lam_f, lam_r)
-    scale = c.rear_mass * setup.vehicle.gravity
-    r1 = (c.front_cornering_stiffness * lam_f + c.front_camber_stiffness * beta - st["fsf"]) / scale
-    r2 = (c.rear_cornering_stiffness * lam_r + c.rear_camber_stiffness * phi - st["fsr"]) / scale
-    good = np.isfinite(r1) & np.isfinite(r2) & (st["rcr"] > 0) & (st["omega2"] > 0) & (st["rg"] > 0)
+    st = _state(setup, k, lam_f, lam_r, full)
+    r1 = (c.front_cornering_stiffness * lam_f + k["camber_f"] - st["fsf"]) / k["scale"]
+    r2 = (c.rear_cornering_stiffness * lam_r + k["camber_r"] - st["fsr"]) / k["scale"]
+    good = (np.isfinite(r1) & np.isfinite(r2) & (st["rcr"] > 0) & (st["omega2"] > 0)
+            & (st["ahead"] > 0) & (st["d_f"] > 0))
     return r1, r2, good, st
 
 
-def _newton(setup, phi, kin, beta, tol, max_iter):
-    """Vectorized Newton on (lambda_f, lambda_r) with a finite-difference Jacobian."""
-    lf = np.zeros_like(phi)
-    lr = np.zeros_like(phi)
-    r1, r2, good, _ = _residual(setup, phi, kin, beta, lf, lr)
+#: Residual (relative to m g) accepted where Newton stalls at rounding. [-]
+_STALL = 1e-10
+
+
+def _newton(setup, k, lf, lr, tol, max_iter):
+    """Vectorized Newton on (lambda_f, lambda_r) from (lf, lr), finite-difference Jacobian."""
+    lf, lr = lf.copy(), lr.copy()
+    r1, r2, good, _ = _residual(setup, k, lf, lr)
     done = good & (np.maximum(np.abs(r1), np.abs(r2)) < tol)
     h = 1e-7
     it = 0
@@ -298,10 +381,10 @@ def _newton(setup, phi, kin, beta, tol, max_iter):
         if not act.any():
             break
         ia = np.flatnonzero(act)
-        p_, k_, b_, f_, r_ = phi[ia], kin[ia], beta[ia], lf[ia], lr[ia]
+        ka_, f_, r_ = _take(k, ia), lf[ia], lr[ia]
         a1, a2 = r1[ia], r2[ia]
-        f1, f2, _, _ = _residual(setup, p_, k_, b_, f_ + h, r_)
-        g1, g2, _, _ = _residual(setup, p_, k_, b_, f_, r_ + h)
+        f1, f2, _, _ = _residual(setup, ka_, f_ + h, r_)
+        g1, g2, _, _ = _residual(setup, ka_, f_, r_ + h)
         j11, j21 = (f1 - a1) / h, (f2 - a2) / h
         j12, j22 = (g1 - a1) / h, (g2 - a2) / h
         det = j11 * j22 - j12 * j21
@@ -311,7 +394,7 @@ def _newton(setup, phi, kin, beta, tol, max_iter):
         step = np.maximum(np.abs(df), np.abs(dr))
         shrink = np.where(step > 0.05, 0.05 / step, 1.0)
         lam = np.ones_like(df)
-        n1, n2, ng, nf_, nr_ = a1, a2, np.zeros(ia.size, bool), f_, r_
+        n1, n2, ng, nf_, nr_ = a1.copy(), a2.copy(), np.zeros(ia.size, bool), f_.copy(), r_.copy()
         # Backtrack where the full step leaves the domain or does not reduce the residual.
         pending = np.isfinite(df) & np.isfinite(dr)
         for _ in range(12):
@@ -320,27 +403,29 @@ def _newton(setup, phi, kin, beta, tol, max_iter):
             ip = np.flatnonzero(pending)
             tf = f_[ip] + lam[ip] * shrink[ip] * df[ip]
             tr = r_[ip] + lam[ip] * shrink[ip] * dr[ip]
-            t1, t2, tg, _ = _residual(setup, p_[ip], k_[ip], b_[ip], tf, tr)
+            t1, t2, tg, _ = _residual(setup, _take(ka_, ip), tf, tr)
             better = tg & (np.maximum(np.abs(t1), np.abs(t2)) <
                            (1 - 1e-4 * lam[ip]) * np.maximum(np.abs(a1[ip]), np.abs(a2[ip])) + 1e-15)
             acc = ip[better]
-            n1, n2 = n1.copy(), n2.copy()
             n1[acc], n2[acc], ng[acc] = t1[better], t2[better], True
-            nf_, nr_ = nf_.copy(), nr_.copy()
             nf_[acc], nr_[acc] = tf[better], tr[better]
             pending[acc] = False
             lam[ip[~better]] *= 0.5
-        stalled = ~ng
         lf[ia], lr[ia] = nf_, nr_
         r1[ia], r2[ia] = n1, n2
-        conv = ng & (np.maximum(np.abs(n1), np.abs(n2)) < tol)
+        res = np.maximum(np.abs(n1), np.abs(n2))
+        moved = np.maximum(np.abs(nf_ - f_), np.abs(nr_ - r_))
+        # Where Omega^2 grows without bound the residual's rounding exceeds tol: accept a point
+        # whose residual is below _STALL once Newton no longer moves it.
+        stall = (res < _STALL) & (~ng | (moved < 1e-13))
+        conv = (ng & (res < tol)) | stall
         done[ia[conv]] = True
-        good[ia[stalled]] = False
+        good[ia[~ng & ~stall]] = False
     return lf, lr, done, it
 
 
 def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: int = 40) -> TurningResult:
-    """The corrected steady-turning model (MODEL.md 5), vectorized.
+    """The corrected steady-turning model (docs/model/turning.md), vectorized.
 
     Parameters
     ----------
@@ -350,105 +435,214 @@ def turn_corrected(setup: Setup, roll, steer, *, tol: float = 1e-13, max_iter: i
     steer : array_like
         Handlebar steering angle delta, in (0, steering lock]. [rad]
     tol : float
-        Convergence bound on both tyre-law residuals, relative to M_r g. [-]
+        Convergence bound on both tyre-law residuals, relative to m g. [-]
     max_iter : int
-        Newton iterations at most.
+        Newton iterations at most. [-]
+
+    Returns
+    -------
+    TurningResult
+        Arrays of the broadcast shape of ``roll`` and ``steer``.
 
     Notes
     -----
-    Given (lambda_f, lambda_r): R_cr = p / (tan(Delta - lambda_f) cos(lambda_r) + sin(lambda_r));
-    Omega^2 = m g h sin(phi) / (cos(phi) [m h R_G + I_wr R_cr/R_r + I_wf R_f'/R_f]) with
-    R_G = R_cr cos(lambda_r) - h sin(phi) and R_f' the front contact's distance from the centre;
-    F_sf = [m Omega^2 (X_r Y_G - Y_r X_G) + F_A (Y_r - Y_G)] / (p cos(Delta)); F_sr = m Omega^2 R_G
-    - F_sf cos(Delta). Newton solves F_sf = K_lf lambda_f + K_phif beta and F_sr = K_lr lambda_r +
-    K_phir phi. Then N_f = (m g b - I_XZ Omega^2 + F_A Z_G)/p with I_XZ = m X_G Z_G + I_xz cos(phi)
-    (5.3), and S from the X equation. Only the rear assembly's mass enters the vehicle balance
-    (5.8); the front assembly enters the steering balance (5.7).
+    The whole machine (rear frame with rider, front frame at its steered centre) in a steady
+    turn: weight, centrifugal force of both frames, drag at the combined centre, tyre forces at
+    the steered contacts, the rear frame's product of inertia and both wheels' spin angular
+    momentum turning at the yaw rate. Given the sideslips, the radius follows from the
+    kinematics and Omega^2, N_f, F_sf, F_sr, S and N_r from the six balances (roll and pitch
+    are linear in Omega^2 and N_f); Newton solves the two tyre laws F_sf = K_lf lambda_f +
+    K_phif beta, F_sr = K_lr lambda_r + K_phir phi, from zero sideslip; where that fails, from
+    the 56 starts of ``_STARTS`` and then (on grids) from every converged neighbour. A solution
+    with a negative wheel load is masked ("a wheel lifts"); where none is found, "no steady turn
+    found". docs/model/turning.md gives the equations and the masking.
     """
     phi_in, delta_in, phi, delta, ok, status = _inputs(setup, roll, steer)
     shape = phi.shape
     phi, delta = phi.ravel(), delta.ravel()
     okf, statusf = ok.ravel().copy(), status.ravel().copy()
-    kin, beta = _kinematics(setup.chassis, phi, delta)
-    lf, lr, done, iters = _newton(setup, phi, kin, beta, tol, max_iter)
-    _, _, good, st = _residual(setup, phi, kin, beta, lf, lr)
-    bad_radius = okf & ~(st["rcr"] > 0)
-    bad_balance = okf & ~bad_radius & ~((st["omega2"] > 0) & (st["rg"] > 0))
-    bad_solver = okf & ~bad_radius & ~bad_balance & ~(done & good)
-    statusf[bad_radius] = _RADIUS
-    statusf[bad_balance] = _BALANCE
-    statusf[bad_solver] = _SOLVER
-    okf &= ~(bad_radius | bad_balance | bad_solver)
-    vals = _outputs(setup, phi, delta, kin, beta, lf, lr, st)
-    vals = {k: np.asarray(x).reshape(shape) for k, x in vals.items()}
+    geo = _geometry(setup, phi, delta)
+    k = _coefficients(setup, geo)
+    zero = np.zeros_like(phi)
+    lf, lr, done, iters = _newton(setup, k, zero, zero, tol, max_iter)
+    grid = phi.size > 1
+    if grid and (okf & ~done).any():
+        lf, lr, done, more = _from_neighbours(setup, k, lf, lr, done, okf, shape, tol, max_iter)
+        iters += more
+    for _ in range(4):
+        # Multi-start where a solution is likeliest missed: every point of a single-point call,
+        # on grids the unsolved points next to a solved one (deep inside a region without a
+        # steady turn every start fails, at a cost of 56 Newton runs each).
+        retry = okf & ~done & (_next_to(done.reshape(shape)).ravel() if grid else True)
+        if not retry.any():
+            break
+        ir = np.flatnonzero(retry)
+        lf[ir], lr[ir], gained, more = _multistart(setup, _take(k, ir), tol, min(max_iter, 15))
+        done[ir] = gained
+        iters += more
+        if not gained.any() or not grid:
+            break
+        lf, lr, done, more = _from_neighbours(setup, k, lf, lr, done, okf, shape, tol, max_iter)
+        iters += more
+    _, _, good, st = _residual(setup, k, lf, lr, full=True)
+    statusf[okf & ~(done & good)] = _SOLVER
+    rear_load = k["scale"] - st["nf"]
+    lifts = okf & done & good & ~((st["nf"] >= 0) & (rear_load >= 0))
+    statusf[lifts] = _LIFT
+    okf &= statusf == 0
+    vals = _outputs(setup, geo, k, lf, lr, st)
+    vals = {name: np.asarray(x).reshape(shape) for name, x in vals.items()}
     return _finish("corrected", phi_in, delta_in, okf.reshape(shape), statusf.reshape(shape), vals, iters)
 
 
-def _outputs(setup, phi, delta, kin, beta, lf, lr, st) -> dict:
-    """Loads, thrust and the steering balance from a solved state (MODEL.md 5.3, 5.5, 5.7)."""
+#: Newton's starting sideslips (lambda_f, lambda_r) where the start from zero fails. [rad]
+_STARTS = np.array([(0.15 * i, 0.15 * j) for j in range(1, 9) for i in range(-6, 7, 2)])
+
+
+def _multistart(setup, k, tol, max_iter):
+    """Newton from every start in :data:`_STARTS`; of the solutions, the smallest sideslips."""
+    n, ns = k["kin"].size, len(_STARTS)
+    idx = np.repeat(np.arange(n), ns)
+    lf0 = np.tile(_STARTS[:, 0], n)
+    lr0 = np.tile(_STARTS[:, 1], n)
+    f, r, d, it = _newton(setup, _take(k, idx), lf0, lr0, tol, max_iter)
+    size = np.where(d, np.maximum(np.abs(f), np.abs(r)), np.inf).reshape(n, ns)
+    best = np.argmin(size, axis=1)
+    pick = np.arange(n) * ns + best
+    return f[pick], r[pick], np.isfinite(size[np.arange(n), best]), it
+
+
+def _next_to(mask):
+    """True where a neighbour along any axis of the grid is True."""
+    out = np.zeros(mask.shape, bool)
+    for axis in range(mask.ndim):
+        for step in (1, -1):
+            shifted = np.roll(mask, step, axis)
+            edge = [slice(None)] * mask.ndim
+            edge[axis] = 0 if step == 1 else -1
+            shifted[tuple(edge)] = False
+            out |= shifted
+    return out
+
+
+def _from_neighbours(setup, k, lf, lr, done, todo, shape, tol, max_iter):
+    """Newton from each converged neighbour in the grid, until no point gains a solution.
+
+    ``todo`` marks the points still to solve; a point is tried once from each side's neighbour
+    (the neighbour's solution no longer changes once found).
+    """
+    lf, lr, done = lf.reshape(shape).copy(), lr.reshape(shape).copy(), done.reshape(shape).copy()
+    todo = todo.reshape(shape) & ~done
+    tried = {}
+    iters = 0
+    for _ in range(max(shape, default=0)):
+        gained = False
+        for axis in range(len(shape)):
+            for step in (1, -1):
+                src_done = np.roll(done, step, axis)
+                edge = [slice(None)] * len(shape)
+                edge[axis] = 0 if step == 1 else -1
+                src_done[tuple(edge)] = False
+                seen = tried.setdefault((axis, step), np.zeros(shape, bool))
+                cand = todo & ~done & src_done & ~seen
+                if not cand.any():
+                    continue
+                seen |= cand
+                ic = np.flatnonzero(cand)
+                f0 = np.roll(lf, step, axis).ravel()[ic]
+                r0 = np.roll(lr, step, axis).ravel()[ic]
+                f, r, d, it = _newton(setup, _take(k, ic), f0, r0, tol, max_iter)
+                iters += it
+                lf.ravel()[ic[d]], lr.ravel()[ic[d]], done.ravel()[ic[d]] = f[d], r[d], True
+                gained |= bool(d.any())
+        if not gained:
+            break
+    return lf.ravel(), lr.ravel(), done.ravel(), iters
+
+
+def _outputs(setup, geo, k, lf, lr, st) -> dict:
+    """Loads, thrust and the steering balance from a solved state (docs/model/turning.md 4)."""
     c, v, mp = setup.chassis, setup.vehicle, mass_properties(setup)
-    g, p, m, h, b = v.gravity, v.wheelbase, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
-    se, ce = math.sin(c.caster), math.cos(c.caster)
+    g, p, m = v.gravity, v.wheelbase, mp.mass
+    kin, beta = geo["kin"], geo["beta"]
+    sx, sy, sz, nx, ny = geo["sx"], geo["sy"], geo["sz"], geo["nx"], geo["ny"]
     with np.errstate(invalid="ignore", over="ignore"):
-        omega = np.sqrt(st["omega2"])
-        zg = -h * np.cos(phi)
-        ixz = m * st["xg"] * zg + c.rear_product_inertia * np.cos(phi)
-        nf = (m * g * b - ixz * st["omega2"] + st["fa"] * zg) / p
-        nr = m * g - nf
-        thrust = st["fsf"] * np.sin(kin) - m * st["xg"] * st["omega2"] + st["fa"]
-        an = mp.front_wheel_radius * (np.cos(phi) * np.cos(delta) * se - np.sin(phi) * np.sin(delta)) \
-            / np.cos(beta) - c.fork_offset(mp.front_wheel_radius)
-        tyre = (st["fsf"] * np.cos(beta) - nf * np.sin(beta)) * an
-        # Front wheel spin axis (z up): the body y axis turned by delta about the steering axis, then rolled.
-        sd, cd, sp, cp = np.sin(delta), np.cos(delta), np.sin(phi), np.cos(phi)
-        n_x = -ce * sd
-        n_y = cd * cp - se * sd * sp
-        spin = omega * st["r_front"] / mp.front_wheel_radius
-        gyro = c.front_wheel_inertia * spin * omega * (cp * cd * se - sp * sd)
-        weight = -c.front_cg_offset * c.front_mass * g * np.sin(beta)
-        # Front assembly centre: on the steering axis at height h_f, e ahead of it (body frame, z up).
-        x_b = p + c.trail - c.front_cg_height * se / ce + c.front_cg_offset * ce * cd
-        y_b = c.front_cg_offset * sd
-        z_b = c.front_cg_height + c.front_cg_offset * se * cd
-        gx = st["xr"] + x_b
-        gy = st["yr"] + y_b * cp + z_b * sp
-        centrifugal = -c.front_cg_offset * c.front_mass * st["omega2"] * (gx * n_x + gy * n_y)
+        omega2 = st["omega2"]
+        omega = np.sqrt(omega2)
+        nf, fsf = st["nf"], st["fsf"]
+        # Moments about the steering axis (unit s, through the point on the ground a ahead of the
+        # unsteered front contact) of the forces on the front assembly; the rider's torque
+        # balances them: T = s . dH/dt - s . M.
+        cx, cy = geo["xc"] - p - c.trail, geo["yc"]
+        fx, fy, fz = -fsf * np.sin(kin), fsf * np.cos(kin), nf
+        tyre = -(sx * (cy * fz) + sy * (-cx * fz) + sz * (cx * fy - cy * fx))
+        gx, gy, gz = geo["xf"] - p - c.trail, geo["yf"], geo["zf"]
+        wgt = c.front_mass * g
+        weight = -(sx * gy - sy * gx) * -wgt
+        qx = c.front_mass * omega2 * (st["xr"] + geo["xf"])
+        qy = c.front_mass * omega2 * (st["yr"] + geo["yf"])
+        centrifugal = -(sx * (-gz * qy) + sy * (gz * qx) + sz * (gx * qy - gy * qx))
+        gyro = omega2 * c.front_wheel_inertia * st["d_f"] / mp.front_wheel_radius * (-sx * ny + sy * nx)
+        # Normal trail: the contact's distance from the steering axis, normal to the wheel plane's
+        # line of the axis, positive behind it ((c x s) . n).
+        an = (cy * sz) * nx + (-cx * sz) * ny + (cx * sy - cy * sx) * geo["nz"]
     return dict(front_sideslip=lf, rear_sideslip=lr, kinematic_steer=kin, effective_steer=kin - lf + lr,
-                radius=st["rcr"], speed=omega * st["rcr"], yaw_rate=omega, cg_x=st["xg"], cg_y=st["yg"],
-                cg_z=zg, drag=st["fa"], front_load=nf, rear_load=nr, front_lateral=st["fsf"],
-                rear_lateral=st["fsr"], thrust=thrust, normal_trail=an, front_camber=beta,
-                torque=tyre + gyro + weight + centrifugal, torque_tyre=tyre, torque_gyro=gyro,
-                torque_weight=weight, torque_centrifugal=centrifugal)
+                radius=st["rcr"], speed=omega * st["rcr"], yaw_rate=omega, cg_x=st["xr"] + k["smx"] / m,
+                cg_y=st["yr"] + k["smy"] / m, cg_z=-k["smz"] / m, drag=st["fa"], front_load=nf,
+                rear_load=m * g - nf, front_lateral=fsf, rear_lateral=st["fsr"], thrust=st["thrust"],
+                normal_trail=an, front_camber=beta, torque=tyre + gyro + weight + centrifugal,
+                torque_tyre=tyre, torque_gyro=gyro, torque_weight=weight, torque_centrifugal=centrifugal)
 
 
 def turn_reference(setup: Setup, roll: float, steer: float) -> TurningResult:
     """The corrected model solved point by point with :func:`scipy.optimize.root`.
 
-    Slow; it exists to check :func:`turn_corrected` and to benchmark it.
+    Slow; it exists to benchmark :func:`turn_corrected` (the tests check the model against a
+    balance and a solve of their own).
+
+    Parameters
+    ----------
+    setup : Setup
+    roll : float
+        Roll angle phi. [rad]
+    steer : float
+        Steering angle delta. [rad]
     """
     from scipy.optimize import root
 
     phi = np.array([float(roll)])
     delta = np.array([float(steer)])
-    kin, beta = _kinematics(setup.chassis, phi, delta)
+    geo = _geometry(setup, phi, delta)
+    k = _coefficients(setup, geo)
 
     def fun(x):
-        r1, r2, _, _ = _residual(setup, phi, kin, beta, np.array([x[0]]), np.array([x[1]]))
+        r1, r2, _, _ = _residual(setup, k, np.array([x[0]]), np.array([x[1]]))
         return [r1[0], r2[0]]
 
     sol = root(fun, [0.0, 0.0], method="hybr", options={"xtol": 1e-13})
     lf, lr = np.array([sol.x[0]]), np.array([sol.x[1]])
-    r1, r2, good, st = _residual(setup, phi, kin, beta, lf, lr)
+    r1, r2, good, st = _residual(setup, k, lf, lr, full=True)
     # hybr may report a stall at an xtol it cannot reach although the residual vanished.
     ok = np.array(bool(good[0] and max(abs(r1[0]), abs(r2[0])) < 1e-11))
     status = np.array(0 if ok else _SOLVER, dtype=np.int8)
-    vals = {k: x[0] for k, x in _outputs(setup, phi, delta, kin, beta, lf, lr, st).items()}
+    vals = {k: x[0] for k, x in _outputs(setup, geo, k, lf, lr, st).items()}
     return _finish("corrected", np.asarray(float(roll)), np.asarray(float(steer)), ok, status, vals,
                    int(sol.nfev))
 
 
 def turn(setup: Setup, roll, steer, variant: str) -> TurningResult:
-    """Either variant, checked by name so the two cannot be mixed silently."""
+    """Either variant, checked by name so the two cannot be mixed silently.
+
+    Parameters
+    ----------
+    setup : Setup
+    roll : array_like
+        Roll angle phi. [rad]
+    steer : array_like
+        Steering angle delta. [rad]
+    variant : str
+        ``"published"`` (:func:`turn_published`) or ``"corrected"`` (:func:`turn_corrected`).
+    """
     if variant == "published":
         return turn_published(setup, roll, steer)
     if variant == "corrected":
@@ -493,6 +687,15 @@ def combined_cg_offset(mass, rider_mass, rider_offset):
     towards the inside of the turn: hanging off, Figure 28 C-D; negative: leaning
     out, 28 B); ``mass`` is motorcycle plus rider, whose centre is in the plane
     when the rider sits upright (28 A).
+
+    Parameters
+    ----------
+    mass : array_like
+        Motorcycle with rider. [kg]
+    rider_mass : array_like
+        The rider alone, below ``mass``. [kg]
+    rider_offset : array_like
+        The rider's centre out of the plane, positive inwards, within 1 m. [m]
     """
     m = np.asarray(mass, dtype=float)
     mr = np.asarray(rider_mass, dtype=float)
