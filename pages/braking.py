@@ -5,7 +5,7 @@ import streamlit as st
 from motodyn_core import ValidationError
 from motodyn_core.braking import BrakeOptions, brake
 from motodyn_core.tables import KMH
-from motodyn_ui import cached_lap, figures_lap, page, state
+from motodyn_ui import cached_lap, figures_lap, page, plot, state
 
 page.header("Braking", "As hard as the tyres allow, in a straight line on a flat road: both brakes with an ideal "
                        "balance, or the front brake alone; limited by grip or by the rear wheel lifting (stoppie). "
@@ -33,7 +33,9 @@ def run_stops():
 
 runs = page.compute_or_last("braking", run_stops, "Cannot brake like this")
 if runs:
-    page.chart(figures_lap.braking_figure(runs), key="brake_fig")
+    names = [state.get(lab).name for lab in dict.fromkeys(lab for lab, _ in runs)]
+    page.chart(plot.named(figures_lap.braking_figure(runs), f"braking-from-{from_kmh:g}-kmh", names, "corrected"),
+               key="brake_fig")
 
 with controls:
     c1, c2, c3, c4 = st.columns(4)
@@ -60,8 +62,8 @@ if runs:
     labels = sorted({lab for lab, _ in runs})
     records = {lab: figures_lap.braking_record(runs[(lab, False)], runs.get((lab, True))) for lab in labels}
     with notes:
-        st.caption("Solid: both brakes; dotted: the front brake alone. Without drag and rolling resistance the distance is V²/(2a) and the time V/a; here both help, "
-                   "so the stop is a little shorter.")
+        st.caption("Solid: both brakes; dotted: the front brake alone. Without drag and rolling resistance the "
+                   "distance is V²/(2a) and the time V/a; here both help, so the stop is a little shorter.")
     st.subheader("Stops")
     # st.table: the browser re-renders a small HTML table faster than a data grid (measured).
     st.table(page.compare_table(records))

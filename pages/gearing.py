@@ -10,7 +10,8 @@ from motodyn_core.gearing import sprocket_change
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import gearing_columns
-from motodyn_ui import cached, figures, page, plot, state
+from motodyn_core import tracks
+from motodyn_ui import cached, cached_lap, figures, figures_lap, page, plot, state
 
 page.header("Gearing", "Speeds, top speed and rpm drop per gear; thrust per gear with resistance, traction and "
                        "wheelie limits (their crossings are the best shift points); what a sprocket change does.")
@@ -93,3 +94,25 @@ flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel()
         "top_speed_gear": grid["top_speed_gear"].ravel(), "rev_limited": grid["rev_limited"].ravel()}
 page.csv_download("Download sprocket grid (CSV)", flat, what="sprocket-grid", variant="corrected",
                   setup_name=state.get("A").name, key="gear_grid_csv")
+
+# The same grid scored by lap time (issue 13), on demand: one batched solve of 0.3-3 s, then cached.
+t1, t2, t3 = st.columns(3)
+lap_on = t1.toggle("Score the grid by lap time", key=state.kept("grid_lap", False))
+track_id = t2.selectbox("Circuit", [t.id for t in tracks.list_tracks()], format_func=lambda t: tracks.TRACKS[t].name,
+                        key=state.kept("grid_lap_track", "sepang"), disabled=not lap_on)
+lap_line = t3.radio("Line", ["race", "centre"], horizontal=True, key=state.kept("grid_lap_line", "race"),
+                    disabled=not lap_on)
+if lap_on:
+    with st.spinner("Scoring the sprocket pairs by lap time..."):
+        lap_grid = page.compute_or_last("sprocket_grid_lap", lambda: cached_lap.sprocket_grid_lap_time(
+            base, tracks.load_track(track_id, lap_line), tuple(range(fr[0], fr[1] + 1)),
+            tuple(range(rr[0], rr[1] + 1))), "Cannot score this grid by lap time")
+    if lap_grid is not None:
+        where = f"{tracks.TRACKS[track_id].name} ({lap_line} line)"
+        page.chart(plot.named(figures_lap.lap_grid_figure(lap_grid, where), f"sprocket-grid-lap-{track_id}",
+                              [base.name], "corrected"), key="gear_lap_heatmap")
+        st.caption(tracks.CREDIT)
+        page.csv_download("Download sprocket grid by lap time (CSV)",
+                          {"front_teeth": lap_grid["front"].ravel(), "rear_teeth": lap_grid["rear"].ravel(),
+                           "lap_time_s": lap_grid["lap_time"].ravel()}, what=f"sprocket-grid-lap-{track_id}",
+                          variant="corrected", setup_name=state.get("A").name, key="gear_lap_grid_csv")

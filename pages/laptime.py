@@ -7,7 +7,7 @@ import streamlit as st
 
 from motodyn_core import ValidationError, tracks
 from motodyn_core.laptime import LapOptions
-from motodyn_ui import cached_lap, figures_lap, page, state
+from motodyn_ui import cached_lap, figures_lap, page, plot, state
 
 page.header("Lap time", "A quasi-steady lap on a fixed line: at every point of the circuit the machine turns, "
                         "drives or brakes as hard as its tyres, engine and geometry allow (docs/model/laptime.md). "
@@ -59,16 +59,20 @@ if circuit != CUSTOM or custom:
     computed = page.compute_or_last(f"lap_{circuit}", run_laps, "Cannot run this lap")
 if computed:
     track, options, setups, laps = computed
-    page.chart(figures_lap.speed_figure(laps), key="lap_speed", where=speed_row)
+    names, what = [s.name for s in setups.values()], f"{track.name}-{track.line}"
+    page.chart(plot.named(figures_lap.speed_figure(laps), f"lap-speed-{what}", names, "corrected"), key="lap_speed",
+               where=speed_row)
     # One view at a time beside the table: each chart drawn costs the browser a redraw on every slider move.
     with left:
         above = st.container()
         if view == "gg":
             envelopes = {lab: cached_lap.envelope(s, tuple(x / 3.6 for x in (80.0, 160.0, 240.0)), options)
                          for lab, s in setups.items()}
-            page.chart(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity), key="lap_gg")
+            page.chart(plot.named(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity),
+                                  f"lap-gg-{what}", names, "corrected"), key="lap_gg")
         else:
-            page.chart(figures_lap.track_map_figure(track, laps["A"], view, MAP_TITLES[view]), key="lap_map")
+            page.chart(plot.named(figures_lap.track_map_figure(track, laps["A"], view, MAP_TITLES[view]),
+                                  f"lap-map-{view}-{what}", names[:1], "corrected"), key="lap_map")
         above.radio("View", list(VIEWS), format_func=VIEWS.get, horizontal=True, key="lap_view",
                     label_visibility="collapsed")
 

@@ -5,8 +5,7 @@ Screenshots at 1440, 800 and 390 px go to artifacts/screenshots/ (lap_*.png, bra
 
 import pytest
 
-from tests.browser import ARTIFACTS, ROOT, chart_data, launch, open_page, press_and_wait, settle, slider, \
-    streamlit_server
+from tests.browser import ARTIFACTS, ROOT, chart_data, open_page, press_and_wait, settle, slider
 
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
 WIDTHS = (1440, 800, 390)
@@ -26,16 +25,6 @@ LAYOUT_JS = """() => Array.from(document.querySelectorAll('.js-plotly-plot')).ma
   }
   return {chart: i, out, overlaps};
 })"""
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    with streamlit_server() as (url, _), sync_playwright() as p:
-        b = launch(p)
-        yield url, b
-        b.close()
 
 
 def new_page(browser, width: int):
@@ -91,6 +80,12 @@ def test_lap_slider_redraws_the_charts_and_an_uploaded_track_runs(browser):
         press_and_wait(pg, slider(pg, "Rear sprocket (A)"), "ArrowRight")
         assert chart_data(pg, 0) != before
         check_layout(pg)
+        pg.get_by_text("Overlay setup B on A").click()
+        pg.wait_for_function("""() => Array.from(document.querySelectorAll('.js-plotly-plot')).some(
+            g => g._fullData && g._fullData.some(t => t.name === 'B - A time'))""", timeout=60000)
+        settle(pg)
+        check_layout(pg)
+        pg.screenshot(path=str(ARTIFACTS / "lap_compare_1440.png"))
         pg.locator('[data-testid="stSelectbox"]').first.click()
         pg.get_by_role("option", name="Your own track (CSV upload)").click()
         settle(pg)

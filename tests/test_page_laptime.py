@@ -81,7 +81,8 @@ def test_sliders_edit_the_setup_and_the_options_change_the_lap():
 
 def test_setup_b_overlaid_with_the_time_it_gains():
     at = app(PAGE)
-    b = dataclasses.replace(S, name="B lighter", chassis=dataclasses.replace(S.chassis, rear_mass=S.chassis.rear_mass - 20))
+    b = dataclasses.replace(S, name="B lighter",
+                            chassis=dataclasses.replace(S.chassis, rear_mass=S.chassis.rear_mass - 20))
     at.session_state["setup_B"] = b
     at.session_state["compare"] = True
     at.run()
@@ -138,3 +139,21 @@ def test_upload_a_track_and_a_bad_file_gets_the_cores_message():
     at.get("file_uploader")[0].set_value(("notes.csv", b"\xff\xfe not text", "text/csv")).run()
     assert "not UTF-8" in at.error[0].value
     assert not any("nan" in str(v).lower() for v in table(at).values.ravel())
+
+
+def test_gearing_grid_scored_by_lap_time():
+    at = app("pages/gearing.py")
+    assert not [el for el in at.get("bidi_component") if el.proto.id.endswith("gear_lap_heatmap")]
+    at.toggle(key="grid_lap").set_value(True).run()
+    at.selectbox(key="grid_lap_track").set_value("brands-hatch").run()
+    no_exception(at)
+    heat = chart(at, "gear_lap_heatmap")["data"][0]
+    z = np.asarray(heat["z"], dtype=float).reshape(5, 13)
+    assert list(heat["y"]) == list(range(13, 18)) and list(heat["x"]) == list(range(36, 49))
+    # A cell of the batched grid is the single lap with that pair (rows front, columns rear).
+    track = tracks.load_track("brands-hatch", "race")
+    pair = dataclasses.replace(S, transmission=dataclasses.replace(S.transmission, front_sprocket=14, rear_sprocket=44))
+    assert z[1, 8] == pytest.approx(lap(pair, track).lap_time, rel=1e-6)
+    best = np.unravel_index(np.argmin(z), z.shape)
+    assert f"best {13 + best[0]}/{36 + best[1]}" in chart(at, "gear_lap_heatmap")["layout"]["title"]["text"]
+    assert download(at, "gear_lap_grid_csv").splitlines()[0] == "front_teeth,rear_teeth,lap_time_s"
