@@ -128,8 +128,8 @@ def track_map_figure(track: Track, res: Lap | None, colour_by: str = "speed", ti
         # The start marker carries the colour bar of the bands.
         start["marker"].update(color=[float(v[0])], colorscale="Viridis", cmin=lo, cmax=hi, showscale=True,
                                line=dict(color="black", width=2),
-                               colorbar=dict(title=dict(text="km/h", side="right"), orientation="h", thickness=10,
-                                             len=0.9, y=-0.08, yanchor="top", dtick=50, tickangle=0))
+                               colorbar=dict(title=dict(text="speed (km/h)", side="bottom"), orientation="h",
+                                             thickness=10, len=0.9, y=-0.08, yanchor="top", dtick=50, tickangle=0))
     data.append(start)
     # Every kilometre along the line, to find the speed chart's distances on the map.
     km = np.arange(1000.0, track.length, 1000.0)
@@ -140,7 +140,7 @@ def track_map_figure(track: Track, res: Lap | None, colour_by: str = "speed", ti
     # The direction of travel: an arrow along the first 3 % of the lap.
     j = min(track.n - 1, max(1, int(0.03 * track.n)))
     pad = 0.04 * max(float(np.ptp(track.x)), float(np.ptp(track.y)))
-    lay = _layout(title or "Track map", 460, hovermode="closest", margin=dict(l=60, r=20, t=50, b=60),
+    lay = _layout(title or "Track map", 460, hovermode="closest", margin=dict(l=60, r=20, t=50, b=80),
                   showlegend=colour_by == "limit" and res is not None,
                   legend=dict(orientation="h", yref="container", y=0, yanchor="bottom"),
                   annotations=[dict(x=float(track.x[j]), y=float(track.y[j]), ax=float(track.x[0]),

@@ -49,6 +49,7 @@ def test_lap_page_at_each_width(browser, width):
         check_layout(pg)
         assert pg.get_by_text("TUMFTM racetrack-database").count() == 1
         pg.screenshot(path=str(ARTIFACTS / f"lap_{width}.png"))
+        pg.locator(".js-plotly-plot").nth(1).screenshot(path=str(ARTIFACTS / f"lap_speed_map_{width}.png"))
         for view, name, trace in (("map: what limits the speed", "limit", "lean limit"),
                                   ("g-g diagram", "gg", "A: lap points")):
             pg.get_by_text(view).click()
