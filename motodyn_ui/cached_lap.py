@@ -1,8 +1,8 @@
 """Cached lap-time calls, shared by all sessions, and the lap and braking pages' CSV columns.
 
-Cached only where measured slow on this project's 2-core machine: one lap (30-150 ms), the
-g-g envelope at a few speeds (about 5-30 ms, drawn on every rerun of the lap page) and the
-sprocket grid scored by lap time (0.5-3 s). A braking run (about 5 ms) and a shipped circuit
+Cached only where measured slow on this project's 2-core machine (idle to heavily loaded): one
+lap (15-150 ms), the g-g envelope at three speeds (5-30 ms) and the sprocket grid scored by lap
+time (0.3-2.6 s). A slider moved back and forth then finds both of its laps cached. A braking run (about 5 ms) and a shipped circuit
 (``tracks.load_track`` keeps its own cache) are not cached here. Setups and options are
 frozen dataclasses hashed by their ``repr``; a track by its name, line, spacing and the bytes
 of its curvature (its ``repr`` shortens long arrays, so it cannot tell two tracks apart).

@@ -6,11 +6,11 @@ import numpy as np
 import pandas as pd
 import streamlit as st
 
+from motodyn_core import tracks
 from motodyn_core.gearing import sprocket_change
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import gearing_columns
-from motodyn_core import tracks
 from motodyn_ui import cached, cached_lap, figures, figures_lap, page, plot, state
 
 page.header("Gearing", "Speeds, top speed and rpm drop per gear; thrust per gear with resistance, traction and "
