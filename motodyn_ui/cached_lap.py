@@ -2,8 +2,9 @@
 
 Cached only where measured slow on this project's 2-core machine (idle to heavily loaded): one
 lap (15-150 ms), the g-g envelope at three speeds (5-30 ms) and the sprocket grid scored by lap
-time (0.3-2.6 s). A slider moved back and forth then finds both of its laps cached. A braking run (about 5 ms) and a shipped circuit
-(``tracks.load_track`` keeps its own cache) are not cached here. Setups and options are
+time (0.3-2.6 s); a slider moved back and forth then finds both of its laps cached. A braking
+run (about 5 ms) and a shipped circuit (``tracks.load_track`` keeps its own cache) are not
+cached here. Setups and options are
 frozen dataclasses hashed by their ``repr``; a track by its name, line, spacing and the bytes
 of its curvature (its ``repr`` shortens long arrays, so it cannot tell two tracks apart).
 """
