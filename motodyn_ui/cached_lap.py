@@ -11,6 +11,7 @@ of its curvature (its ``repr`` shortens long arrays, so it cannot tell two track
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 
 import numpy as np
@@ -35,9 +36,18 @@ _CACHE = dict(max_entries=64, ttl=1800, show_spinner=False, hash_funcs=_HASH)
 
 
 @st.cache_data(**_CACHE)
-def lap_of(setup: Setup, track: Track, options: LapOptions) -> Lap:
-    """One closed lap (:func:`motodyn_core.laptime.lap`, three equal sectors)."""
+def _lap(setup: Setup, track: Track, options: LapOptions) -> Lap:
     return lap(setup, track, options)
+
+
+def lap_of(setup: Setup, track: Track, options: LapOptions) -> Lap:
+    """One closed lap (:func:`motodyn_core.laptime.lap`, three equal sectors), cached.
+
+    The name scores nothing: A and B equal but for their names, or a setup renamed "(edited)" by a
+    slider, find the same lap, which then carries the setup's own name.
+    """
+    res = _lap(dataclasses.replace(setup, name="lap"), track, options)
+    return dataclasses.replace(res, setup_name=setup.name)
 
 
 @st.cache_data(**_CACHE)

@@ -4,13 +4,13 @@ import contextlib
 import dataclasses
 import io
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from motodyn_core import cli, ducati_848, tracks
 from motodyn_core.laptime import LapOptions, lap
+from motodyn_ui import cached_lap
 from motodyn_ui.figures import decimate
 from motodyn_ui.figures_lap import DISTANCE_POINTS, LIMIT_NAMES, lap_time_text
 from tests.conftest import ROOT, app, chart, download, no_exception, trace
@@ -157,3 +157,11 @@ def test_gearing_grid_scored_by_lap_time():
     best = np.unravel_index(np.argmin(z), z.shape)
     assert f"best {13 + best[0]}/{36 + best[1]}" in chart(at, "gear_lap_heatmap")["layout"]["title"]["text"]
     assert download(at, "gear_lap_grid_csv").splitlines()[0] == "front_teeth,rear_teeth,lap_time_s"
+
+
+def test_cached_lap_carries_its_setups_name():
+    track = tracks.load_track("brands-hatch", "race")
+    a = cached_lap.lap_of(S, track, LapOptions())
+    b = cached_lap.lap_of(dataclasses.replace(S, name="other"), track, LapOptions())
+    assert (a.setup_name, b.setup_name) == (S.name, "other")
+    assert a.lap_time == b.lap_time == lap(S, track).lap_time
