@@ -59,7 +59,7 @@ if circuit != CUSTOM or custom:
     computed = page.compute_or_last(f"lap_{circuit}", run_laps, "Cannot run this lap")
 if computed:
     track, options, setups, laps = computed
-    names, what = [s.name for s in setups.values()], f"{track.name}-{track.line}"
+    names, what = [s.name for s in setups.values()], page.slug(f"{track.name}-{track.line}")   # a user's file name
     page.chart(plot.named(figures_lap.speed_figure(laps), f"lap-speed-{what}", names, "corrected"), key="lap_speed",
                where=speed_row)
     # One view at a time beside the table: each chart drawn costs the browser a redraw on every slider move.
@@ -136,7 +136,7 @@ if computed:
                                      for lab, r in laps.items()}, figures_lap.SUMMARY_LABELS))
         for lab, res in laps.items():
             page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: cached_lap.lap_columns(res),
-                              what="lap", variant=f"{track.name}-{track.line}", setup_name=setups[lab].name,
+                              what="lap", variant=what, setup_name=setups[lab].name,
                               key=f"lap_csv_{lab}")
     if circuit != CUSTOM:
         st.caption(tracks.CREDIT)
