@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ._results import array_equality
 from .errors import ValidationError
 from .machine import RigidBody, rectilinear_body
 from .setup import Engine, Setup, Vehicle
@@ -248,6 +249,7 @@ def _positive(name: str, value, unit: str, lo: float, hi: float) -> None:
                               allowed=f"{lo:g} to {hi:g} {unit}")
 
 
+@array_equality
 @dataclass(frozen=True)
 class AccelerationRun:
     """Time series of one run, on a uniform time grid; every array has shape (n,).

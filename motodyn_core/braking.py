@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._results import array_equality
 from .envelope import (EnvelopeOptions, _check_bool, _check_range, _engine_thrust, _gear_ratios_over_v,
                        _machine, _resistance)
 from .errors import ValidationError
@@ -84,6 +85,7 @@ class BrakeOptions:
         _check_range("time_step", self.time_step, "s", 1e-3, 0.5)
 
 
+@array_equality
 @dataclass(frozen=True)
 class BrakeRun:
     """A braking run on a uniform time grid; every array has shape (n,).

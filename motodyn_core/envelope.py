@@ -37,6 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._results import array_equality
 from .errors import ValidationError
 from .machine import mass_properties
 from .rectilinear import engine_power
@@ -118,6 +119,7 @@ class EnvelopeOptions:
         _check_range("launch_speed", self.launch_speed, "rad/s", 50.0, 3000.0)
 
 
+@array_equality
 @dataclass(frozen=True)
 class Bound:
     """A limit value and what sets it; arrays of the input's broadcast shape.
@@ -135,6 +137,7 @@ class Bound:
     limit: str | np.ndarray
 
 
+@array_equality
 @dataclass(frozen=True)
 class GGEnvelope:
     """Boundary of the g-g diagram at each speed.

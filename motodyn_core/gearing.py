@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._results import array_equality
 from .acceleration import AccelerationOptions, body_of, road_load, traction_threshold, wheelie_threshold
 from .acceleration_corrected import gear_top_speeds, simulate_corrected_batch
 from .driveline import best_shift_speeds, overall_ratios, wheel_thrust
@@ -47,6 +48,7 @@ def road_speed(setup: Setup, engine_speed) -> np.ndarray:
     return w[None, ...] / r.reshape((-1,) + (1,) * w.ndim)
 
 
+@array_equality
 @dataclass(frozen=True)
 class GearingTable:
     """Per-gear figures of a setup; every array has shape (gears,).
@@ -117,6 +119,7 @@ def gearing_table(setup: Setup, options: AccelerationOptions | None = None) -> G
                         engine_speed_drop=w_at_shift - w_after)
 
 
+@array_equality
 @dataclass(frozen=True)
 class ThrustCurves:
     """Thrust available per gear against road speed, with the limits.
@@ -175,6 +178,7 @@ def thrust_curves(setup: Setup, speed, options: AccelerationOptions | None = Non
                         shift_speed=shift)
 
 
+@array_equality
 @dataclass(frozen=True)
 class SprocketChange:
     """Effect of a sprocket change, broadcast over the tooth changes.

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._results import array_equality
 from .envelope import (EnvelopeOptions, _both_brakes, _check_range, _engine_thrust, _front_drive,
                        _gear_ratios_over_v, _machine, _Machine, _max_lateral, _rear_traction,
                        _stoppie_binds, _traction_coefficients)
@@ -75,6 +76,7 @@ class LapOptions(EnvelopeOptions):
                                   field="max_iterations", value=self.max_iterations, allowed="1 to 1000")
 
 
+@array_equality
 @dataclass(frozen=True)
 class Lap:
     """A quasi-steady lap (or open run); traces have shape (n,), one value per station.

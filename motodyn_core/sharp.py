@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._results import array_equality
 from . import _sharp_generated as _gen
 from . import stability as stab
 from .errors import ValidationError
@@ -410,6 +411,7 @@ def critical_speeds(params: SharpParameters, speed_min: float = 0.5, speed_max: 
 
 # -------------------------------------------------------------------------------- response
 
+@array_equality
 @dataclass(frozen=True)
 class SteerResponse:
     """Response of the motorcycle to a steering-torque history at constant speed.

@@ -39,6 +39,7 @@ from typing import Callable
 
 import numpy as np
 
+from ._results import array_equality
 from .errors import ValidationError
 
 __all__ = ["Coordinate", "ModeRule", "ModeRules", "Modes", "ModeTrack", "ModeShape", "Crossing",
@@ -352,6 +353,7 @@ def _readonly(*arrays):
         a.setflags(write=False)
 
 
+@array_equality
 @dataclass(frozen=True)
 class ModeTrack:
     """One named mode at every speed.
@@ -401,6 +403,7 @@ def _damping(w):
         return np.where(m > 0, -w.real / np.where(m > 0, m, 1.0), 0.0)
 
 
+@array_equality
 @dataclass(frozen=True)
 class Modes:
     """Eigenvalues, eigenvectors and mode labels of a linear model at every speed.
@@ -551,6 +554,7 @@ def compute_modes(speeds, state_matrices, rules: ModeRules) -> Modes:
 
 # ------------------------------------------------------------------------------- mode shape
 
+@array_equality
 @dataclass(frozen=True)
 class ModeShape:
     """A mode's eigenvector as coordinate magnitudes and phases.
@@ -798,6 +802,7 @@ def critical_speed(state_matrix: Callable[[np.ndarray], np.ndarray], rules: Mode
 
 # -------------------------------------------------------------------------------- responses
 
+@array_equality
 @dataclass(frozen=True)
 class Response:
     """Time response of x' = A x + B u.

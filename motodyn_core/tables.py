@@ -224,6 +224,10 @@ def response_columns(res) -> dict:
 
     ``lateral_m`` is the rear contact's lateral displacement from the line it started on, which
     in the linear model is the path's ``y_m`` (x along that line, y to the right).
+
+    Parameters
+    ----------
+    res : motodyn_core.sharp.SteerResponse or motodyn_core.whipple.SteerResponse
     """
     deg = 180.0 / math.pi
     return {

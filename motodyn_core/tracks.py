@@ -29,6 +29,7 @@ from types import MappingProxyType
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from ._results import array_equality
 from .errors import ValidationError
 
 __all__ = ["Track", "TrackInfo", "Corners", "TRACKS", "CREDIT", "DEFAULT_SMOOTHING",
@@ -131,6 +132,7 @@ _ALIASES = {"brandshatch": "brands-hatch", "redbullring": "spielberg", "cota": "
 _LINES = ("centre", "race", "custom")
 
 
+@array_equality
 @dataclass(frozen=True, kw_only=True)
 class Track:
     """A closed line resampled at uniform arc-length stations.
@@ -235,6 +237,7 @@ class Track:
         return int(find_corners(self).apex.size)
 
 
+@array_equality
 @dataclass(frozen=True)
 class Corners:
     """Corners of a track found from its curvature, in lap order (arrays of shape (k,)).

@@ -31,6 +31,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from ._results import array_equality
 from .errors import ValidationError
 from .machine import front_frame_centre, mass_properties
 from .setup import Setup
@@ -54,6 +55,7 @@ REASONS = ("",
 _ROLL, _STEER, _RADIUS, _BALANCE, _SOLVER, _LIFT = 1, 2, 3, 4, 5, 6
 
 
+@array_equality
 @dataclass(frozen=True)
 class TurningResult:
     """Steady-turn state at every (roll, steer) point; arrays of the broadcast shape.
@@ -193,7 +195,8 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
     small-angle steering ``cos(eps) delta / cos(phi)``, the radius that subtracts
     lambda_f twice, V = sqrt(g tan(phi) R_cr), the product of inertia with I_xr,
     the sign of F_sf, offset d = 0 and M = -(F_sf cos(beta) - N_f sin(beta)) a_n.
-    Only the rear assembly's mass enters (M_r = 217.5 kg, Table 9).
+    Only the rear assembly's mass enters (M_r = 217.5 kg, Table 9). g is the setup's gravity, as in the
+    published acceleration model (the listing's 9.8 for the preset).
 
     Parameters
     ----------
@@ -205,7 +208,7 @@ def turn_published(setup: Setup, roll, steer) -> TurningResult:
     """
     phi_in, delta_in, fi, L, ok, status = _inputs(setup, roll, steer)
     c, v = setup.chassis, setup.vehicle
-    g, p, E, m, h, b = 9.8, v.wheelbase, c.caster, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
+    g, p, E, m, h, b = v.gravity, v.wheelbase, c.caster, c.rear_mass, c.rear_cg_height, c.rear_cg_from_rear
     lf = (1 - c.front_camber_stiffness) * fi / c.front_cornering_stiffness
     lr = (1 - c.rear_camber_stiffness) * fi / c.rear_cornering_stiffness
     cfi, sfi, cL, sL = np.cos(fi), np.sin(fi), np.cos(L), np.sin(L)

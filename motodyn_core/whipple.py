@@ -24,6 +24,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from ._results import array_equality
 from . import stability as stab
 from .errors import ValidationError
 from .setup import check_number
@@ -171,6 +172,7 @@ class BenchmarkParameters:
                 allowed="parameters giving a positive definite mass matrix")
 
 
+@array_equality
 @dataclass(frozen=True)
 class CanonicalMatrices:
     """The benchmark's canonical coefficient matrices, Appendix A. Each of shape (2, 2).
@@ -570,6 +572,7 @@ def critical_speeds(params: BenchmarkParameters, speed_max: float = 10.0, *,
 
 # ----------------------------------------------------------------------------- steady turn
 
+@array_equality
 @dataclass(frozen=True)
 class SteadyTurn:
     """Linear steady turn, (g K0 + v^2 K2) [phi, delta] = [0, T_delta]; arrays of speed's shape.
@@ -708,6 +711,7 @@ def steady_turn_at_roll(params: BenchmarkParameters, speed, roll) -> SteadyTurn:
 
 # -------------------------------------------------------------------------------- response
 
+@array_equality
 @dataclass(frozen=True)
 class SteerResponse:
     """Response of the bicycle to a steer-torque history at constant speed.

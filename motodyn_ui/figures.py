@@ -25,8 +25,10 @@ from plotly.subplots import make_subplots
 
 from motodyn_core.rectilinear import AccelerationRun
 from motodyn_core.tyre import TyreSize
+from motodyn_core.units import KMH
 
-KMH = 3.6
+#: Multiplier from m/s to km/h, from the core's one units module (``units.KMH`` is one km/h in m/s).
+MS_TO_KMH = 1.0 / KMH
 DEG = 180.0 / math.pi
 #: Points per trace after decimation: two per bucket, about one bucket per 3 px of a panel.
 MAX_POINTS = 200
@@ -249,7 +251,7 @@ def tyre_section_figure(tyre: TyreSize, code: str) -> dict:
 # ---------------------------------------------------------------- acceleration
 
 #: Attribute, title, scale and axes of each panel of graphic.m (Figure 19).
-PANELS = [("speed", "speed (km/h)", KMH, (0, 300)),
+PANELS = [("speed", "speed (km/h)", MS_TO_KMH, (0, 300)),
           ("acceleration", "acceleration (m/s²)", 1.0, (0, 15)),
           ("drag", "aerodynamic drag (N)", 1.0, (0, 1000)),
           ("engine_force", "engine force (N)", 1.0, (0, 3000)),
@@ -383,7 +385,7 @@ def difference_figure(runs: dict[str, AccelerationRun]) -> dict:
     dt_v = _time_at(b, "speed", v) - _time_at(a, "speed", v)
     name = f"B - A: {b.setup_name} against {a.setup_name}"
     data = [_line(d, dt_d, name, COLOURS["B"], group="diff", decim=False),
-            _line(v * KMH, dt_v, name, COLOURS["B"], group="diff", show=False, axis=2, decim=False)]
+            _line(v * MS_TO_KMH, dt_v, name, COLOURS["B"], group="diff", show=False, axis=2, decim=False)]
     zero = [dict(type="line", xref=f"x{_axis(i)} domain", yref=f"y{_axis(i)}", x0=0, x1=1, y0=0, y1=0,
                  line=dict(color="#444", width=1)) for i in (1, 2)]
     lay = _layout("Time difference B - A (above zero: B is behind)", 400,
@@ -403,7 +405,7 @@ def two_gears_figure(runs: dict[str, AccelerationRun]) -> dict:
     for label, run in runs.items():
         col = gear_colour(int(label.split()[-1]))
         dash = "dash" if label.startswith("B: ") else None
-        data.append(_line(run.time, run.speed * KMH, label, col, dash=dash, axis=1))
+        data.append(_line(run.time, run.speed * MS_TO_KMH, label, col, dash=dash, axis=1))
         data.append(_line(run.time, run.acceleration, label, col, dash=dash, show=False, axis=2))
     lay = _layout("Acceleration in two gears (Figure 21)", 380,
                   (1, 2, ("speed (km/h)", "acceleration (m/s²)"), 0.1, 0.1))
@@ -427,7 +429,7 @@ def gearing_figure(tables: dict, curves: dict, rev_limit_rpm: float) -> dict:
     data, shapes = [], []
     for k, label in enumerate(tables):
         dash = None if k == 0 else "dash"
-        data += [_line(rpm, v10k * rpm / 10000 * KMH, f"{label} gear {g}", gear_colour(g), dash=dash,
+        data += [_line(rpm, v10k * rpm / 10000 * MS_TO_KMH, f"{label} gear {g}", gear_colour(g), dash=dash,
                        group=f"{label} gear {g}", show=False, decim=False)
                  for g, v10k in zip(tables[label].gear, tables[label].speed_at_10000_rpm)]
         c = curves[label]
@@ -442,7 +444,7 @@ def gearing_figure(tables: dict, curves: dict, rev_limit_rpm: float) -> dict:
         if math.isfinite(c.traction_limit):
             data.append(_line(v[[0, -1]], [c.traction_limit] * 2, f"{label} traction limit",
                               LIMIT_COLOURS["traction"], dash="dot", axis=2, decim=False))
-        shapes += [dict(type="line", xref="x2", yref="y2 domain", x0=vs * KMH, x1=vs * KMH, y0=0, y1=1,
+        shapes += [dict(type="line", xref="x2", yref="y2 domain", x0=vs * MS_TO_KMH, x1=vs * MS_TO_KMH, y0=0, y1=1,
                         line=dict(color="#999", width=1, dash="dot")) for vs in c.shift_speed]
     lay = _layout("Speed and thrust per gear (dotted verticals: best shift points)", 460,
                   (1, 2, ("road speed per gear", "thrust at the rear wheel"), 0.08, 0.1), hovermode="closest",
@@ -461,7 +463,7 @@ def gearing_figure(tables: dict, curves: dict, rev_limit_rpm: float) -> dict:
 GRID_METRICS = {"time_0_100": ("0-100 km/h time", "s", 1.0, "%.2f", True),
                 "time_0_200": ("0-200 km/h time", "s", 1.0, "%.2f", True),
                 "time_quarter_mile": ("1/4 mile time", "s", 1.0, "%.2f", True),
-                "top_speed": ("top speed", "km/h", KMH, "%.1f", False)}
+                "top_speed": ("top speed", "km/h", MS_TO_KMH, "%.1f", False)}
 
 
 def best_cells(grid: dict, metric: str) -> list[tuple[int, int]]:
@@ -525,7 +527,7 @@ def turn_figure(results: dict) -> dict:
     One figure of three panels, so that the browser draws them in one pass; the torque panel
     adds the corrected model's parts of the torque for the first setup.
     """
-    data = (_steer_traces(results, "radius", 1.0, 1) + _steer_traces(results, "speed", KMH, 2)
+    data = (_steer_traces(results, "radius", 1.0, 1) + _steer_traces(results, "speed", MS_TO_KMH, 2)
             + _steer_traces(results, "torque", 1.0, 3, suffix=": torque"))
     first_label, first = next(iter(results.items()))
     if first.variant == "corrected":
@@ -559,7 +561,7 @@ def thrust_steer_figure(results: dict) -> dict:
 
 
 #: What the roll sweep can draw: result attribute -> (name on screen, unit, scale from SI).
-ROLL_QUANTITIES = {"torque": ("handlebar torque", "N m", 1.0), "speed": ("speed", "km/h", KMH),
+ROLL_QUANTITIES = {"torque": ("handlebar torque", "N m", 1.0), "speed": ("speed", "km/h", MS_TO_KMH),
                    "radius": ("turn radius R_cr", "m", 1.0), "front_load": ("front load N_f", "N", 1.0),
                    "rear_load": ("rear load N_r", "N", 1.0), "front_lateral": ("front lateral force F_sf", "N", 1.0),
                    "rear_lateral": ("rear lateral force F_sr", "N", 1.0), "thrust": ("thrust S", "N", 1.0)}

@@ -19,7 +19,7 @@ from motodyn_core.envelope import GGEnvelope
 from motodyn_core.laptime import LIMITS, Lap
 from motodyn_core.tracks import Track
 
-from .figures import COLOURS, KMH, _figure, _layout, _line, decimate
+from .figures import COLOURS, MS_TO_KMH, _figure, _layout, _line, decimate
 
 #: Colour of each limit in ``Lap.limit``.
 LAP_LIMIT_COLOURS = {"power": "#2ca02c", "traction": "#ff7f0e", "wheelie": "#d62728", "rev_limit": "#8c564b",
@@ -109,11 +109,11 @@ def track_map_figure(track: Track, res: Lap | None, colour_by: str = "speed", ti
                 data.append(dict(type="scatter", x=sx, y=sy, mode="lines", name=LIMIT_NAMES[name],
                                  line=dict(color=LAP_LIMIT_COLOURS[name], width=4), hoverinfo="skip"))
     else:
-        v = res.speed[idx] * KMH
+        v = res.speed[idx] * MS_TO_KMH
         # Bands of a whole number of 5 km/h, so that their labels are exact.
-        lo = float(np.floor(res.min_speed * KMH / 10) * 10)
-        width = 5.0 * max(1, math.ceil((res.top_speed * KMH - lo) / SPEED_BANDS / 5.0))
-        bands = max(1, math.ceil((res.top_speed * KMH - lo) / width))
+        lo = float(np.floor(res.min_speed * MS_TO_KMH / 10) * 10)
+        width = 5.0 * max(1, math.ceil((res.top_speed * MS_TO_KMH - lo) / SPEED_BANDS / 5.0))
+        bands = max(1, math.ceil((res.top_speed * MS_TO_KMH - lo) / width))
         hi = lo + bands * width
         band = np.minimum(((v - lo) // width).astype(int), bands - 1)
         colours = sample_colorscale("Viridis", list((np.arange(bands) + 0.5) / bands))
@@ -167,7 +167,7 @@ def speed_figure(laps: dict[str, Lap]) -> dict:
     first = next(iter(laps.values()))
     two = len(laps) == 2
     for k, (label, res) in enumerate(laps.items()):
-        x, y = decimate(res.distance, res.speed * KMH, DISTANCE_POINTS)
+        x, y = decimate(res.distance, res.speed * MS_TO_KMH, DISTANCE_POINTS)
         data.append(_line(x, y, f"{label}: {res.setup_name} ({lap_time_text(res.lap_time)})",
                           COLOURS.get(label, "#444"), dash=None if k == 0 else "dash", decim=False))
     if two:
@@ -210,7 +210,7 @@ def gg_figure(laps: dict[str, Lap], envelopes: dict[str, GGEnvelope], gravity: f
         for i, v in enumerate(speeds):
             data.append(dict(type="scatter", x=np.r_[lat[i], lat[i, :1]] / gravity,
                              y=np.r_[lon[i], lon[i, :1]] / gravity, mode="lines",
-                             name=f"{label}: envelope at {v * KMH:.0f} km/h", legendgroup=f"env{label}",
+                             name=f"{label}: envelope at {v * MS_TO_KMH:.0f} km/h", legendgroup=f"env{label}",
                              line=dict(color=greys[i % len(greys)], width=1.5, dash=None if k == 0 else "dash"),
                              hoverinfo="skip"))
     for label, res in laps.items():
@@ -234,8 +234,8 @@ def summary_record(res: Lap) -> dict:
              for group, names in (("drive", ("power", "traction", "wheelie", "rev_limit")),
                                   ("braking", ("braking_grip", "stoppie")), ("corner", ("lean", "grip")))}
     return {"lap_time": lap_time_text(res.lap_time), "lap_time_s": res.lap_time,
-            "average_kmh": res.length / res.lap_time * KMH, "top_kmh": res.top_speed * KMH,
-            "min_kmh": res.min_speed * KMH, "max_lean_deg": float(np.degrees(np.abs(res.lean).max())),
+            "average_kmh": res.length / res.lap_time * MS_TO_KMH, "top_kmh": res.top_speed * MS_TO_KMH,
+            "min_kmh": res.min_speed * MS_TO_KMH, "max_lean_deg": float(np.degrees(np.abs(res.lean).max())),
             "drive_pct": share["drive"], "braking_pct": share["braking"], "corner_pct": share["corner"]}
 
 
@@ -295,7 +295,7 @@ def braking_figure(runs: dict[tuple[str, bool], BrakeRun]) -> dict:
         dash = "dot" if front_only else None
         name = f"{label}: {'front brake only' if front_only else 'both brakes'}"
         kw = dict(dash=dash, group=name)
-        data.append(_line(run.distance, run.speed * KMH, name, colour, **kw))
+        data.append(_line(run.distance, run.speed * MS_TO_KMH, name, colour, **kw))
         data.append(_line(run.time, run.deceleration, name, colour, show=False, axis=2, **kw))
         data.append(_line(run.time, run.front_load, f"{label} front load", colour, axis=3, dash=dash,
                           group=f"front{label}", show=(label, "front") not in shown))

@@ -15,7 +15,7 @@ import math
 import numpy as np
 from plotly.subplots import make_subplots
 
-from .figures import DEG, KMH, NARROW, _figure, _layout, decimate_index
+from .figures import DEG, MS_TO_KMH, NARROW, _figure, _layout, decimate_index
 
 MODE_COLOURS = {"weave": "#1f77b4", "wobble": "#d62728", "capsize": "#2ca02c", "castering": "#9467bd"}
 MODE_SYMBOLS = {"weave": "circle", "wobble": "diamond", "capsize": "square", "castering": "triangle-up"}
@@ -66,9 +66,9 @@ def locus_figure(loci: dict, records: dict | None = None) -> dict:
     """
     data, reals, imags = [], [], []
     first = next(iter(loci.values()))
-    vmin, vmax = first.speeds[0] * KMH, first.speeds[-1] * KMH
+    vmin, vmax = first.speeds[0] * MS_TO_KMH, first.speeds[-1] * MS_TO_KMH
     for k, (label, modes) in enumerate(loci.items()):
-        v = modes.speeds * KMH
+        v = modes.speeds * MS_TO_KMH
         for name in _named(modes):
             tr = modes.mode(name, real_pair=True)
             if not tr.present.any():

@@ -11,6 +11,7 @@ from motodyn_core.gearing import sprocket_change
 from motodyn_core.rectilinear import AccelerationOptions
 from motodyn_core.setup import RPM
 from motodyn_core.tables import gearing_columns
+from motodyn_core.units import KMH
 from motodyn_ui import cached, cached_lap, figures, figures_lap, page, plot, state
 
 page.header("Gearing", "Speeds, top speed and rpm drop per gear; thrust per gear with resistance, traction and "
@@ -90,7 +91,7 @@ st.caption("Ringed: the best pair at the precision shown (every pair that ties t
            "full corrected run of setup A from rest.")
 flat = {"front_teeth": grid["front"].ravel(), "rear_teeth": grid["rear"].ravel(),
         "time_0_100_s": grid["time_0_100"].ravel(), "time_0_200_s": grid["time_0_200"].ravel(),
-        "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() * 3.6,
+        "quarter_mile_s": grid["time_quarter_mile"].ravel(), "top_speed_kmh": grid["top_speed"].ravel() / KMH,
         "top_speed_gear": grid["top_speed_gear"].ravel(), "rev_limited": grid["rev_limited"].ravel()}
 page.csv_download("Download sprocket grid (CSV)", flat, what="sprocket-grid", variant="corrected",
                   setup_name=state.get("A").name, key="gear_grid_csv")

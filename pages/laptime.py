@@ -7,6 +7,7 @@ import streamlit as st
 
 from motodyn_core import ValidationError, tracks
 from motodyn_core.laptime import LapOptions
+from motodyn_core.units import KMH
 from motodyn_ui import cached_lap, figures_lap, page, plot, state
 
 page.header("Lap time", "A quasi-steady lap on a fixed line: at every point of the circuit the machine turns, "
@@ -66,7 +67,7 @@ if computed:
     with left:
         above = st.container()
         if view == "gg":
-            envelopes = {lab: cached_lap.envelope(s, tuple(x / 3.6 for x in (80.0, 160.0, 240.0)), options)
+            envelopes = {lab: cached_lap.envelope(s, tuple(x * KMH for x in (80.0, 160.0, 240.0)), options)
                          for lab, s in setups.items()}
             page.chart(plot.named(figures_lap.gg_figure(laps, envelopes, setups["A"].vehicle.gravity),
                                   f"lap-gg-{what}", names, "corrected"), key="lap_gg")

@@ -14,7 +14,8 @@ from motodyn_core.tracks import load_track
 from motodyn_core.turning import turn_corrected, turn_published
 
 S = ducati_848()
-HEAVY = dataclasses.replace(S, chassis=dataclasses.replace(S.chassis, rear_mass=260.0))
+HEAVY = dataclasses.replace(S, chassis=dataclasses.replace(S.chassis, rear_mass=260.0),
+                            published=dataclasses.replace(S.published, mass=300.0))
 
 MAKERS = {
     "acceleration": lambda s: simulate_corrected(s),

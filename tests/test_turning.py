@@ -322,3 +322,13 @@ def test_roll_angle_bad_inputs(kw, words):
     ideal = kw.pop("ideal")
     with pytest.raises(ValidationError, match=words):
         roll_angle(ideal, **kw)
+
+
+def test_published_turning_reads_the_setups_gravity():
+    """Like the published acceleration model, the published turn uses the setup's g (the listing's 9.8 for the
+    preset): V = sqrt(g tan(phi) R_cr) scales as sqrt(g) at fixed geometry."""
+    moon = dataclasses.replace(S, vehicle=dataclasses.replace(S.vehicle, gravity=9.0))
+    a = turn_published(S, rad(30), rad(5))
+    b = turn_published(moon, rad(30), rad(5))
+    assert b.radius == pytest.approx(a.radius, rel=1e-12)
+    assert b.speed == pytest.approx(a.speed * math.sqrt(9.0 / 9.8), rel=1e-12)
