@@ -96,24 +96,27 @@ def _number(x) -> bool:
 
 
 def table(data, *, fmt: str | None = None, hide_index: bool = False, labels: dict | None = None) -> None:
-    """A table at its full height: float columns shown with printf ``fmt``, text right-aligned.
+    """A static HTML table: float columns shown with printf ``fmt``, yes/no for booleans, text as is.
 
-    ``labels`` renames column headers on screen only (the data, and its CSV, keep their names).
-    An ``st.dataframe``, not ``st.table``: the browser renders each of ``st.table``'s cells
-    as Markdown, and a table of a hundred cells cost more to redraw on a slider move than
-    the chart above it.
+    ``labels`` renames column headers on screen only (the data, and its CSV, keep their names);
+    with ``hide_index`` the first column becomes the row labels. One ``st.html`` element, not
+    ``st.dataframe`` or ``st.table``: after a slider move on the gearing page the data grid's cells
+    were the last thing on the page to change, about 250 ms after the chart (``st.table`` renders
+    each cell as Markdown, not much cheaper); a plain table is one DOM update (python -m bench).
     """
     df = data if isinstance(data, pd.DataFrame) else pd.DataFrame(data)
     labels = labels or {}
-    config = {}
-    for c in df.columns:
-        if fmt and df[c].dtype.kind == "f":
-            config[c] = st.column_config.NumberColumn(labels.get(c), format=fmt)
-        elif pd.api.types.is_string_dtype(df[c]):
-            config[c] = st.column_config.TextColumn(labels.get(c), alignment="right")
-        elif c in labels:
-            config[c] = st.column_config.Column(labels[c])
-    st.dataframe(df, hide_index=hide_index, height="content", column_config=config, placeholder="")
+    shown = pd.DataFrame({labels.get(c, c): [fmt % x if fmt and df[c].dtype.kind == "f" else _fmt(x)
+                                             for x in df[c]] for c in df.columns}, index=df.index)
+    if hide_index:
+        shown = shown.set_index(shown.columns[0])
+    st.html(_TABLE_CSS + f'<div class="motodyn-table">{shown.to_html(border=0, index_names=False)}</div>')
+
+
+_TABLE_CSS = ("<style>.motodyn-table table{border-collapse:collapse;font-size:0.9rem;margin-bottom:0.5rem}"
+              ".motodyn-table th,.motodyn-table td{padding:0.2rem 0.6rem;text-align:right;"
+              "border-bottom:1px solid rgba(49,51,63,0.15)}.motodyn-table thead th{font-weight:600}"
+              ".motodyn-table{overflow-x:auto}</style>")
 
 
 def _fmt(x, fmt: str = "{:.2f}") -> str:

@@ -62,6 +62,46 @@ def browser():
         b.close()
 
 
+def html_tables(at) -> list:
+    """The static tables a page drew with ``motodyn_ui.page.table``, as DataFrames of their shown text."""
+    import html.parser
+
+    import pandas as pd
+
+    class Cells(html.parser.HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.rows, self.cell = [], None
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "tr":
+                self.rows.append([])
+            elif tag in ("td", "th"):
+                self.cell = ""
+
+        def handle_data(self, data):
+            if self.cell is not None:
+                self.cell += data
+
+        def handle_endtag(self, tag):
+            if tag in ("td", "th") and self.cell is not None:
+                self.rows[-1].append(self.cell.strip())
+                self.cell = None
+
+    out = []
+    for el in at.get("html"):
+        body = el.proto.body
+        if "motodyn-table" not in body:
+            continue
+        p = Cells()
+        p.feed(body)
+        rows = [r for r in p.rows if r]
+        head = rows[0]
+        data = [r for r in rows[1:] if len(r) == len(head)]
+        out.append(pd.DataFrame([r[1:] for r in data], index=[r[0] for r in data], columns=head[1:]))
+    return out
+
+
 def app(page: str = "app.py"):
     """An AppTest of a page file (or the entry point), run once."""
     from streamlit.testing.v1 import AppTest

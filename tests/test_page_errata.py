@@ -1,12 +1,12 @@
 """AppTest: the errata page says what the thesis's two machines were and what the consistent one is."""
 
-from tests.conftest import app, no_exception
+from tests.conftest import app, html_tables, no_exception
 
 
 def test_errata_page_states_the_two_machines_and_the_consistent_one():
     at = app("pages/errata.py")
     no_exception(at)
-    machine = at.dataframe[-1].value
+    machine = html_tables(at)[-1]
     assert machine.loc["mass with rider", "as published: chapter 1 (Table 5)"] == "260.0 kg"
     assert machine.loc["mass with rider", "corrected: the consistent machine"] == "248.2 kg"
     assert machine.loc["centre of gravity height", "corrected: the consistent machine"] == "0.598 m"

@@ -8,7 +8,7 @@ import pytest
 from motodyn_core import ducati_848
 from motodyn_core.gearing import gearing_table, sprocket_grid
 from motodyn_core.tables import gearing_columns, to_csv
-from tests.conftest import app, chart, download, no_exception, trace
+from tests.conftest import html_tables, app, chart, download, no_exception, trace
 
 
 def test_defaults_render_all_parts():
@@ -17,12 +17,11 @@ def test_defaults_render_all_parts():
     for key in ("gear_fig", "gear_heatmap"):
         assert chart(at, key)["data"]
     ref = gearing_table(ducati_848())
-    table = at.dataframe[0].value.set_index("gear")
-    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(ref.speed_at_10000_rpm[5] * 3.6)
-    assert round(table.loc[6, "speed_kmh_at_10000_rpm"], 2) == 258.94
-    assert table["rev_limited"].dtype == bool
-    change = at.dataframe[1].value
-    assert change.loc["front -1", "rear +0"] == pytest.approx(100 * (15 / 14 - 1))
+    table, change = html_tables(at)[:2]
+    assert float(table.loc["6", "km/h at 10000 rpm"]) == pytest.approx(ref.speed_at_10000_rpm[5] * 3.6, abs=0.005)
+    assert table.loc["6", "km/h at 10000 rpm"] == "258.94"
+    assert list(table["rev-limited"]) == ["yes", "yes", "yes", "yes", "no", "no"]
+    assert change.loc["front -1", "rear +0"] == f"{100 * (15 / 14 - 1):+.1f} %"
     assert download(at, "gear_csv_A") == to_csv(gearing_columns(gearing_table(ducati_848())))
 
 
@@ -44,8 +43,8 @@ def test_rear_sprocket_slider_changes_speeds():
     no_exception(at)
     s = ducati_848()
     s44 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, rear_sprocket=44))
-    table = at.dataframe[0].value.set_index("gear")
-    assert table.loc[6, "speed_kmh_at_10000_rpm"] == pytest.approx(
+    table = html_tables(at)[0]
+    assert float(table.loc["6", "km/h at 10000 rpm"]) == pytest.approx(
         gearing_table(s44).speed_at_10000_rpm[5] * 3.6, abs=0.005)
     six = trace(chart(at, "gear_fig"), "A gear 6")     # the speed panel's line comes first
     assert np.max(six["y"]) == pytest.approx(gearing_table(s44).speed_at_rev_limit[5] * 3.6)
