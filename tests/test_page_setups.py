@@ -138,7 +138,7 @@ def test_every_editable_field_is_read_by_a_model():
 def test_derived_machine_figures_are_shown_read_only():
     at = app("pages/setups.py")
     text = " ".join(m.value for m in at.markdown)
-    # Ducati 848 preset: 217.5 + 30.7 kg; 180/55 ZR17 and 120/70 ZR17 radii (MACHINE_API.md).
+    # Ducati 848 preset: 217.5 + 30.7 kg; 180/55 ZR17 and 120/70 ZR17 radii (docs/MODEL.md 7.1).
     assert "total mass **248.2 kg**" in text
     assert "front **0.2999 m**, rear **0.3149 m**" in text
     at.text_input(key="set_A.chassis.front_mass").set_value("40.7")
