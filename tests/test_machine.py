@@ -136,3 +136,16 @@ def test_combined_centre_is_the_mass_weighted_mean(mr, mf, br, hr, caster, e):
     assert mr * (br - mp.cg_from_rear) + mf * (mp.front_centre_x - mp.cg_from_rear) == pytest.approx(0, abs=1e-9)
     assert mr * (hr - mp.cg_height) + mf * (mp.front_centre_z - mp.cg_height) == pytest.approx(0, abs=1e-9)
     assert mp.roll_inertia > 0 and mp.yaw_inertia > 0
+
+
+def test_readme_headline_figures_of_the_consistent_machine():
+    """The README quotes these for the corrected model at its defaults on the consistent machine; they pin
+    what motodyn computes (the reference they are compared with, Cycle World's 848 test, is pinned in
+    test_rectilinear.py::test_against_cycle_world_848_test; top speed by hand in test_gearing.py)."""
+    from motodyn_core.rectilinear import compute_metrics
+    m = compute_metrics(simulate_corrected(S))
+    assert m.time_0_100 == pytest.approx(2.97, abs=0.005)
+    assert m.time_0_200 == pytest.approx(7.88, abs=0.005)
+    assert m.time_quarter_mile == pytest.approx(10.32, abs=0.005)
+    assert m.trap_speed_quarter_mile * 3.6 == pytest.approx(224.4, abs=0.05)
+    assert m.top_speed * 3.6 == pytest.approx(269.4, abs=0.05) and m.top_speed_gear == 6
