@@ -114,7 +114,7 @@ def table(data, *, fmt: str | None = None, hide_index: bool = False, labels: dic
 
 
 _TABLE_CSS = ("<style>.motodyn-table table{border-collapse:collapse;font-size:0.9rem;margin-bottom:0.5rem}"
-              ".motodyn-table th,.motodyn-table td{padding:0.2rem 0.6rem;text-align:right;"
+              ".motodyn-table th,.motodyn-table td{padding:0.2rem 0.6rem;text-align:right;white-space:nowrap;"
               "border-bottom:1px solid rgba(49,51,63,0.15)}.motodyn-table thead th{font-weight:600}"
               ".motodyn-table{overflow-x:auto}</style>")
 
