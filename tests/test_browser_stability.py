@@ -5,20 +5,10 @@ Screenshots at 1440, 800 and 390 px go to artifacts/screenshots/stability-*.png.
 
 import pytest
 
-from tests.browser import (ARTIFACTS, MARK_JS, REDRAWN_JS, chart_data, launch, open_page, press_and_wait, settle,
-                           slider, streamlit_server)
+from tests.browser import (ARTIFACTS, MARK_JS, REDRAWN_JS, chart_data, open_page, press_and_wait, settle,
+                           slider)
 
 ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
-
-
-@pytest.fixture(scope="module")
-def browser():
-    from playwright.sync_api import sync_playwright
-    ARTIFACTS.mkdir(parents=True, exist_ok=True)
-    with streamlit_server() as (url, _), sync_playwright() as p:
-        b = launch(p)
-        yield url, b
-        b.close()
 
 
 def _titles_overlap(pg) -> list:
