@@ -1,7 +1,5 @@
 """``python -m motodyn_core stability`` and ``response``: a public interface (issue 12)."""
 
-import csv
-import io
 import json
 import math
 import subprocess
@@ -12,22 +10,12 @@ import pytest
 
 from motodyn_core import ducati_848, setup_to_json, sharp, whipple
 from motodyn_core import stability as stab
-from motodyn_core.cli import main
+from tests.test_cli import rows, run
 
 # Meijaard et al. 2007, Table 2: weave (re, im), capsize, castering at v = 1, 5, 10 m/s.
 TABLE2 = {1: (3.52696170990070, 0.80774027519930, -3.13423125066578, -7.11008014637442),
           5: (-0.77534188219585, 4.46486771378823, -0.32286642900409, -14.07838969279822),
           10: (-3.72016840437287, 10.90681139476287, 0.16105338653172, -24.62459635017404)}
-
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def rows(text):
-    return list(csv.DictReader(io.StringIO(text)))
 
 
 def test_bicycle_eigenvalues_are_table_2(capsys):
