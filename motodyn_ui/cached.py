@@ -2,7 +2,9 @@
 
 Arguments are frozen dataclasses, so equal setups hit the same entry; they are
 hashed by their ``repr`` (exact for the floats, ints and strings they hold), twenty
-times faster than Streamlit's walk over their fields. Every cache is bounded in
+times faster than Streamlit's walk over their fields. So are the tuples of numbers
+(angles, teeth): Streamlit hashed the cornering page's 120 steering angles one by one,
+3 ms per call. Every cache is bounded in
 entries and age so that many users cannot grow memory.
 """
 
@@ -16,7 +18,7 @@ from motodyn_core.gearing import gearing_table, sprocket_grid, thrust_curves
 from motodyn_core.rectilinear import AccelerationOptions, compute_metrics, simulate
 from motodyn_core.turning import turn
 
-_HASH = {Setup: repr, AccelerationOptions: repr}
+_HASH = {Setup: repr, AccelerationOptions: repr, tuple: repr}
 _CACHE = dict(max_entries=128, ttl=1800, show_spinner=False, hash_funcs=_HASH)
 
 

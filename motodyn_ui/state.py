@@ -109,18 +109,46 @@ def edited_name(name: str) -> str:
     return name[:80 - len(EDITED)] + EDITED
 
 
-def _apply(which: str, path: str, wkey: str, to_si: Callable[[Any], Any]) -> None:
+def _apply(which: str, path: str, wkey: str, to_si: Callable[[Any], Any], reruns: tuple[str, ...] = ()) -> None:
     old = get(which)
     try:
         new = with_field(old, path, to_si(st.session_state[wkey]))
     except ValidationError as exc:
         flash(f"Setup {which} unchanged: {exc}")
         st.session_state["_sync"].pop(wkey, None)   # the widget snaps back to the setup
+        _rerun_app(reruns)
         return
     if new != old:
         # A slider edit makes a different machine: a file or chart named after the old one would lie.
         new = dataclasses.replace(new, name=edited_name(old.name))
     put(which, new, from_widget=True)
+    if reruns and new.name == old.name:
+        rerun_only(reruns)
+    _rerun_app(reruns)
+
+
+def _rerun_app(reruns: tuple[str, ...]) -> None:
+    # A widget inside a fragment reruns only its fragment unless its callback asks for more.
+    if reruns:
+        st.rerun()
+
+
+def rerun_only(parts: tuple[str, ...]) -> None:
+    """From a widget's callback: rerun only the page's fragments ``parts``, and update the address.
+
+    ``parts`` are keys of ``@st.fragment(key=...)`` on the page. What lies outside them (the
+    header, the sidebar, the page's other sections) is left as it is, and so is its place in the
+    browser: a full rerun re-renders, and marks stale, every element of the page and the sidebar,
+    which on the gearing page took more browser time than the redrawn chart (python -m bench).
+    app.py writes the setups into the address after a full run only, so it is written here.
+    """
+    sync_query_params()
+    st.rerun(list(parts))
+
+
+def reruns(*parts: str) -> dict:
+    """``on_change`` and ``args`` for a widget whose move reruns only the fragments ``parts`` (:func:`rerun_only`)."""
+    return dict(on_change=rerun_only, args=(parts,))
 
 
 def sync_widget(wkey: str, which: str, value: Any) -> None:
@@ -133,7 +161,7 @@ def sync_widget(wkey: str, which: str, value: Any) -> None:
 
 
 def bound(widget: Callable, label: str, path: str, *, key: str, to_ui: Callable = float,
-          to_si: Callable = float, which: str | None = None, **kwargs) -> Any:
+          to_si: Callable = float, which: str | None = None, reruns: tuple[str, ...] = (), **kwargs) -> Any:
     """A widget bound to one field of the edited setup.
 
     ``to_ui`` converts the SI value to the widget's unit, ``to_si`` back. The
@@ -142,6 +170,11 @@ def bound(widget: Callable, label: str, path: str, *, key: str, to_ui: Callable 
     a 150-400 kg slider, a sprocket from a loaded file) widens the range to its value, so
     the widget shows what the setup holds, never a clamped value, and never raises
     Streamlit's out-of-range error.
+
+    ``reruns`` names the page's fragments that show what this field changes: an edit then reruns
+    only them (:func:`rerun_only`). Without it, and for an edit that renames the setup (its first,
+    "... (edited)", which the sidebar and file names show) or is refused (its message goes to the
+    top of the page), the whole page reruns.
     """
     which = which or edit_target()
     wkey = f"{key}.{which}"
@@ -151,7 +184,7 @@ def bound(widget: Callable, label: str, path: str, *, key: str, to_ui: Callable 
         value = type(lo)(value)
         kwargs["min_value"], kwargs["max_value"] = min(lo, value), max(hi, value)
     sync_widget(wkey, which, value)
-    return widget(label, key=wkey, on_change=_apply, args=(which, path, wkey, to_si), **kwargs)
+    return widget(label, key=wkey, on_change=_apply, args=(which, path, wkey, to_si, tuple(reruns)), **kwargs)
 
 
 def kept(key: str, default: Any) -> str:

@@ -147,5 +147,39 @@ def trace(fig: dict, name_part: str, n: int = 0) -> dict:
     return tr[n]
 
 
+def move(at, kind: str, key: str, value):
+    """Set the widget ``key`` (an AppTest accessor such as "slider") to ``value`` and run, as a user would.
+
+    Pages rerun only the fragments that a control changes (motodyn_ui.state.rerun_only). AppTest
+    (Streamlit 1.68) then keeps only those fragments' elements in its tree, where the browser keeps
+    the rest of the page as it was (tests/test_browser.py::test_a_control_reruns_only_what_it_changes).
+    So the page the user sees is rebuilt here, the run's elements over the page before it, and must
+    equal a full rerun's: a fragment that should have rerun and did not fails by its stale chart or
+    text. The full rerun's tree is returned, for the test to go on with.
+    """
+    before_charts, before_texts = _drawn(at)
+    getattr(at, kind)(key=key).set_value(value)
+    at.run()
+    no_exception(at)
+    drawn_charts, drawn_texts = _drawn(at)
+    at.run()
+    no_exception(at)
+    charts, texts = _drawn(at)
+    seen = {**before_charts, **drawn_charts}
+    stale = [k for k, fig in charts.items() if seen.get(k) != fig]
+    assert not stale, f"after moving {key}, these charts differ from a full run's: {stale}"
+    stale = [t for t in texts if t not in drawn_texts and t not in before_texts]
+    assert not stale, f"after moving {key}, the page lacks texts a full run shows: {stale[:3]}"
+    return at
+
+
+def _drawn(at):
+    """The charts (by element id) and texts of an AppTest tree."""
+    charts = {el.proto.id: el.proto.json for el in at.get("bidi_component")}
+    texts = [el.proto.body for el in at.get("html")] + [m.value for m in at.markdown] + \
+        [m.value for m in at.caption] + [m.value for m in at.subheader] + [m.value for m in at.warning]
+    return charts, texts
+
+
 def no_exception(at) -> None:
     assert not at.exception, [e.value for e in at.exception]

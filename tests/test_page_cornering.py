@@ -8,7 +8,7 @@ import pytest
 from motodyn_core import ducati_848
 from motodyn_core.tables import to_csv, turning_columns
 from motodyn_core.turning import turn_corrected, turn_published
-from tests.conftest import app, chart, download, no_exception, trace
+from tests.conftest import app, chart, download, no_exception, trace, move
 
 
 def steers():
@@ -37,14 +37,14 @@ def test_defaults_match_core():
 
 def test_published_variant_and_roll_slider():
     at = app("pages/cornering.py")
-    at.radio(key="turn_variant").set_value("published").run()
-    at.slider(key="turn_roll").set_value(30.0).run()
+    move(at, "radio", "turn_variant", "published")
+    move(at, "slider", "turn_roll", 30.0)
     tq = trace(chart(at, "turn_fig29_33"), "A: torque")
     assert 100 <= np.min(tq["y"]) and np.max(tq["y"]) <= 108
     # The published torque is an erratum: flagged where it is shown, with its size.
     note = [w.value for w in at.warning if "as published" in w.value]
     assert len(note) == 1 and "108 N m" in note[0] and "errata 2 and 7" in note[0]
-    at.slider(key="turn_roll").set_value(40.0).run()
+    move(at, "slider", "turn_roll", 40.0)
     no_exception(at)
     ref = turn_published(ducati_848(), np.radians(40.0), steers())
     assert np.allclose(trace(chart(at, "turn_fig29_33"), "A: torque")["y"], ref.torque)
@@ -61,7 +61,7 @@ def test_csv_equals_core_and_masked_points_warn():
     s = at.session_state["setup_A"]
     at.session_state["setup_A"] = dataclasses.replace(
         s, chassis=dataclasses.replace(s.chassis, steering_lock=np.radians(20.0)))
-    at.slider(key="turn_steer").set_value((5.0, 30.0)).run()
+    move(at, "slider", "turn_steer", (5.0, 30.0))
     no_exception(at)
     assert "no steady turn" in at.warning[0].value
     y = np.asarray(trace(chart(at, "turn_fig29_33"), "A: torque")["y"], dtype=float)
@@ -70,7 +70,7 @@ def test_csv_equals_core_and_masked_points_warn():
 
 def test_caster_slider_reaches_setup():
     at = app("pages/cornering.py")
-    at.slider(key="turn_caster.A").set_value(24.0).run()
+    move(at, "slider", "turn_caster.A", 24.0)
     no_exception(at)
     assert np.degrees(at.session_state["setup_A"].chassis.caster) == pytest.approx(24.0)
 
@@ -89,8 +89,7 @@ def test_roll_sweep_names_and_units():
     assert not any("_" in o.replace("R_cr", "").replace("N_f", "").replace("N_r", "").replace("F_sf", "")
                    .replace("F_sr", "") for o in box.options)
     assert "speed (km/h)" in box.options
-    box.set_value("speed").run()
-    no_exception(at)
+    move(at, "selectbox", "turn_family_q", "speed")
     fig = chart(at, "turn_family_fig")
     assert fig["layout"]["yaxis"]["title"]["text"] == "speed (km/h)"
     ref = turn_corrected(ducati_848(), np.radians([[20.0], [30.0], [40.0], [50.0]]), steers()[None, :])
@@ -112,3 +111,36 @@ def test_caster_and_cg_sliders_share_the_acceleration_pages_ranges():
     at = app("pages/cornering.py")
     assert (at.slider(key="turn_cgh.A").min, at.slider(key="turn_cgh.A").max) == RANGES["chassis.rear_cg_height"][:2]
     assert (at.slider(key="turn_trail.A").min, at.slider(key="turn_trail.A").max) == RANGES["chassis.trail"][:2]
+
+
+VIEWS = ["Figures 29 and 33: radius, speed and handlebar torque", "Figures 31 and 32: tyre forces and thrust"]
+
+
+@pytest.mark.parametrize("which", ["A", "B"])
+@pytest.mark.parametrize("kind, key, values", [
+    ("radio", "turn_variant", ["published", "corrected"]), ("slider", "turn_roll", [40.0, 35.0]),
+    ("slider", "turn_steer", [(2.0, 20.0), (1.3, 12.5)]), ("slider", "turn_caster", [25.0, 22.0]),
+    ("slider", "turn_trail", [0.1, 0.13]), ("slider", "turn_cgh", [0.65, 0.55]),
+    ("multiselect", "turn_family", [[20, 45], [10, 30, 50]]), ("selectbox", "turn_family_q", ["speed", "thrust"]),
+    ("slider", "turn_ideal", [30.0, 45.0]), ("slider", "turn_rider", [90.0, 60.0]),
+    ("slider", "turn_shift", [0.3, 0.1]), ("radio", "turn_view", [VIEWS[1], VIEWS[0]])])
+def test_each_control_reruns_all_it_changes(kind, key, values, which):
+    # Each control reruns only some fragments (issue 14, section 7): the page after each move must be the
+    # page of a full run (tests.conftest.move), for setup A and for setup B overlaid.
+    at = app("pages/cornering.py")
+    at.session_state["edit_target"], at.session_state["compare"] = which, True
+    at.run()
+    move(at, "slider", f"turn_trail.{which}", 0.115)   # a setup's first edit renames it: the whole page reruns
+    key = f"{key}.{which}" if key in ("turn_caster", "turn_trail", "turn_cgh") else key
+    for value in values:
+        move(at, kind, key, value)
+
+
+def test_roll_angle_section_is_drawn_at_the_height_its_legend_gives():
+    at = app("pages/cornering.py")
+    tyre = chart(at, "turn_roll_fig")["data"][1]
+    assert tyre["name"] == "120 mm tyre, h = 0.598 m"
+    from motodyn_core.turning import roll_angle
+    ideal = np.radians(np.linspace(0, 55, 56))
+    assert np.allclose(tyre["y"],
+                       np.degrees(roll_angle(ideal, cg_height=0.598, section_radius=0.06)), rtol=1e-12)

@@ -8,7 +8,7 @@ import pytest
 from motodyn_core import ducati_848
 from motodyn_core.gearing import gearing_table, sprocket_grid
 from motodyn_core.tables import gearing_columns, to_csv
-from tests.conftest import html_tables, app, chart, download, no_exception, trace
+from tests.conftest import html_tables, app, chart, download, no_exception, trace, move
 
 
 def test_defaults_render_all_parts():
@@ -30,7 +30,7 @@ def test_heatmap_matches_core_grid():
     heat = trace(chart(at, "gear_heatmap"), "", 0)
     ref = sprocket_grid(ducati_848(), np.arange(13, 18), np.arange(36, 49))
     assert np.allclose(np.asarray(heat["z"], dtype=float).reshape(5, 13), ref["time_0_200"])
-    at.selectbox(key="grid_metric").set_value("top_speed").run()
+    move(at, "selectbox", "grid_metric", "top_speed")
     heat = trace(chart(at, "gear_heatmap"), "", 0)
     assert np.allclose(np.asarray(heat["z"], dtype=float).reshape(5, 13), ref["top_speed"] * 3.6)
     csv = download(at, "gear_grid_csv").splitlines()
@@ -39,7 +39,7 @@ def test_heatmap_matches_core_grid():
 
 def test_rear_sprocket_slider_changes_speeds():
     at = app("pages/gearing.py")
-    at.slider(key="gear_rear.A").set_value(44).run()
+    move(at, "slider", "gear_rear.A", 44)
     no_exception(at)
     s = ducati_848()
     s44 = dataclasses.replace(s, transmission=dataclasses.replace(s.transmission, rear_sprocket=44))
@@ -58,10 +58,10 @@ def test_moving_a_sprocket_does_not_rescore_the_grid(monkeypatch):
     monkeypatch.setattr(cached, "sprocket_grid", lambda *a, **kw: calls.append(1) or real(*a, **kw))
     cached.grid.clear()
     at = app("pages/gearing.py")
-    at.slider(key="gear_rear.A").set_value(44).run()
-    at.slider(key="gear_front.A").set_value(14).run()
+    move(at, "slider", "gear_rear.A", 44)
+    move(at, "slider", "gear_front.A", 14)
     assert len(calls) == 1          # the grid sweeps the sprockets itself
-    at.slider(key="gear_primary.A").set_value(1.9).run()
+    move(at, "slider", "gear_primary.A", 1.9)
     no_exception(at)
     assert len(calls) == 2          # but depends on the rest of the setup
 
@@ -73,7 +73,7 @@ def test_heatmap_scores_every_csv_metric_and_names_the_best():
         "0-100 km/h time (s, lower is better)", "0-200 km/h time (s, lower is better)",
         "1/4 mile time (s, lower is better)", "top speed (km/h, higher is better)"]
     for metric in ("time_0_100", "time_quarter_mile"):
-        at.selectbox(key="grid_metric").set_value(metric).run()
+        move(at, "selectbox", "grid_metric", metric)
         no_exception(at)
         fig = chart(at, "gear_heatmap")
         z = np.round(ref[metric], 2)
@@ -89,3 +89,30 @@ def test_editing_b_with_the_overlay_off_says_so():
     at.session_state["edit_target"] = "B"
     at.run()
     assert any("sliders edit setup B" in w.value for w in at.warning)
+
+
+@pytest.mark.parametrize("which", ["A", "B"])
+@pytest.mark.parametrize("kind, key, values", [
+    ("slider", "gear_front", [14, 16]), ("slider", "gear_rear", [40, 47]), ("slider", "gear_primary", [1.9, 1.7]),
+    ("slider", "grid_front", [(14, 16), (13, 17)]), ("slider", "grid_rear", [(38, 44), (36, 48)]),
+    ("selectbox", "grid_metric", ["top_speed", "time_0_100"])])
+def test_each_control_reruns_all_it_changes(kind, key, values, which):
+    # Each control reruns only some fragments (issue 14, section 7): the page after each move must be the
+    # page of a full run (tests.conftest.move), for setup A and for setup B overlaid.
+    at = app("pages/gearing.py")
+    at.session_state["edit_target"], at.session_state["compare"] = which, True
+    at.run()
+    move(at, "slider", f"gear_rear.{which}", 42)   # a setup's first edit renames it: the whole page reruns
+    key = f"{key}.{which}" if key.startswith("gear_") else key
+    for value in values:
+        move(at, kind, key, value)
+
+
+def test_lap_grid_controls_rerun_all_they_change():
+    at = app("pages/gearing.py")
+    at.toggle(key="grid_lap").set_value(True).run()
+    move(at, "slider", "gear_primary.A", 1.9)
+    for kind, key, value in [("radio", "grid_lap_line", "centre"), ("selectbox", "grid_lap_track", "brands-hatch"),
+                             ("slider", "gear_primary.A", 1.8), ("slider", "grid_rear", (40, 44))]:
+        move(at, kind, key, value)
+    assert chart(at, "gear_lap_heatmap")["data"]

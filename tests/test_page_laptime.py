@@ -13,7 +13,7 @@ from motodyn_core.laptime import LapOptions, lap
 from motodyn_ui import cached_lap
 from motodyn_ui.figures import decimate
 from motodyn_ui.figures_lap import DISTANCE_POINTS, LIMIT_NAMES, lap_time_text
-from tests.conftest import ROOT, app, chart, download, no_exception, trace
+from tests.conftest import ROOT, app, chart, download, no_exception, trace, move
 
 PAGE = "pages/laptime.py"
 S = ducati_848()
@@ -145,7 +145,7 @@ def test_gearing_grid_scored_by_lap_time():
     at = app("pages/gearing.py")
     assert not [el for el in at.get("bidi_component") if el.proto.id.endswith("gear_lap_heatmap")]
     at.toggle(key="grid_lap").set_value(True).run()
-    at.selectbox(key="grid_lap_track").set_value("brands-hatch").run()
+    move(at, "selectbox", "grid_lap_track", "brands-hatch")
     no_exception(at)
     heat = chart(at, "gear_lap_heatmap")["data"][0]
     z = np.asarray(heat["z"], dtype=float).reshape(5, 13)

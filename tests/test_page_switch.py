@@ -2,7 +2,7 @@
 
 from motodyn_core import ducati_848
 
-from tests.conftest import app, no_exception
+from tests.conftest import app, no_exception, move
 
 
 def test_values_survive_page_switches():
@@ -13,7 +13,7 @@ def test_values_survive_page_switches():
     at.radio(key="acc_variant").set_value("published").run()
     at.switch_page("pages/cornering.py").run()
     no_exception(at)
-    at.slider(key="turn_roll").set_value(40.0).run()
+    move(at, "slider", "turn_roll", 40.0)
     at.switch_page("pages/gearing.py").run()
     no_exception(at)
     at.switch_page("pages/acceleration.py").run()
