@@ -8,7 +8,7 @@ import json
 import pytest
 
 from motodyn_core import ducati_848, setup_to_json
-from motodyn_ui.state import encode_setup
+from motodyn_ui.state import decode_setup, encode_setup
 from tests.browser import ARTIFACTS, chart_data, open_page, press_and_wait, settle, slider, streamlit_server
 
 PAGES = [("", "home", 0), ("tyre", "tyre", 1), ("acceleration", "acceleration", 1), ("gearing", "gearing", 2),
@@ -147,6 +147,58 @@ def test_setup_upload_bad_then_good(page, tmp_path):
     assert "good.json loaded into setup B" in pg.content()
     assert "Lighter 848" in pg.content()
     pg.screenshot(path=str(ARTIFACTS / "setups-after-upload.png"), full_page=True)
+
+
+def _renders(pg) -> list:
+    return pg.evaluate("() => Array.from(document.querySelectorAll('.motodyn-chart')).map(d => Number(d.dataset.renders))")
+
+
+def _setup_in_address(pg, which: str = "a"):
+    from urllib.parse import parse_qs, urlparse
+    return decode_setup(parse_qs(urlparse(pg.url).query)[which][0])
+
+
+def test_a_control_reruns_only_what_it_changes(page):
+    # Issue 14, section 7: a slider reruns only the fragments that show its change (motodyn_ui.state.rerun_only).
+    # The rest of the page stays as it was, with every control, and the sidebar, the address and a reload
+    # follow every edit.
+    url, pg = page
+    preset = ducati_848().transmission
+    open_page(pg, url, "gearing", 2)
+    rear = slider(pg, "Rear sprocket (A)")
+    press_and_wait(pg, rear, "ArrowLeft")            # the first edit renames the setup: the whole page reruns
+    side = pg.locator('[data-testid="stSidebarUserContent"]')
+    assert "A: Ducati 848 (thesis) (edited)" in side.inner_text().replace("\n", " ").replace("**", "")
+    before = _renders(pg)
+    press_and_wait(pg, rear, "ArrowLeft")            # a partial rerun
+    assert _renders(pg) == [before[0] + 1, before[1]]   # the gear chart redrawn, the sprocket grid left
+    assert _setup_in_address(pg).transmission.rear_sprocket == preset.rear_sprocket - 2
+    text = pg.locator('[data-testid="stMain"]').inner_text()
+    assert f"Sprocket changes from {preset.front_sprocket}/{preset.rear_sprocket - 2}" in text
+    assert pg.locator('[data-testid="stMain"] input[type="range"]').count() == 7 and "Sprocket grid" in text
+    assert "(edited)" in side.inner_text()
+    before = _renders(pg)
+    press_and_wait(pg, slider(pg, "Primary ratio (A)"), "ArrowLeft")
+    assert _renders(pg) == [before[0] + 1, before[1] + 1]   # the primary ratio changes the grid too
+    assert _setup_in_address(pg).transmission.primary_ratio == pytest.approx(preset.primary_ratio - 0.01)
+    pg.reload()
+    pg.wait_for_function("document.querySelectorAll('.js-plotly-plot').length >= 2", timeout=60000)
+    settle(pg)
+    assert f"Sprocket changes from {preset.front_sprocket}/{preset.rear_sprocket - 2}" in \
+        pg.locator('[data-testid="stMain"]').inner_text()
+
+    open_page(pg, url, "cornering", 4)
+    caster = slider(pg, "Caster angle, deg (A)")
+    press_and_wait(pg, caster, "ArrowLeft")
+    before = _renders(pg)
+    press_and_wait(pg, caster, "ArrowLeft")
+    # The turn and the roll sweep follow the caster; the roll angle charts, drawn at the CG height to the
+    # millimetre, do not change.
+    assert _renders(pg) == [before[0] + 1, before[1] + 1, before[2], before[3]]
+    press_and_wait(pg, slider(pg, "Rear frame CG height h_r, m (A)"), "ArrowRight")
+    assert _renders(pg) == [before[0] + 2, before[1] + 2, before[2] + 1, before[3] + 1]
+    assert pg.locator('[data-testid="stMain"] input[type="range"]').count() == 9
+    assert pg.locator(ERRORS).count() == 0
 
 
 def test_link_reproduces_a_setup(page):
