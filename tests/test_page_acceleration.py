@@ -8,7 +8,7 @@ import pytest
 from motodyn_core import ducati_848
 from motodyn_core.rectilinear import AccelerationOptions, compute_metrics, simulate_corrected, simulate_published
 from motodyn_core.tables import acceleration_columns, to_csv
-from tests.conftest import app, chart, download, no_exception, trace
+from tests.conftest import app, chart, download, no_exception, trace, move
 
 PAGE = "pages/acceleration.py"
 
@@ -122,7 +122,7 @@ def test_options_switch_the_model(hide_again):
     at = app(PAGE)
     assert not at.checkbox     # the options are drawn only on demand
     at.toggle(key="acc_options").set_value(True).run()
-    at.checkbox(key="acc_wheelie").uncheck().run()
+    move(at, "checkbox", "acc_wheelie", False)
     at.checkbox(key="acc_traction").uncheck().run()
     if hide_again:
         at.toggle(key="acc_options").set_value(False).run()
@@ -220,3 +220,28 @@ def test_setup_sliders_take_the_shared_ranges(variant):
     for key, path in keys.items():
         sl = at.slider(key=f"{key}.A")
         assert (sl.min, sl.max) == RANGES[path][:2], key
+
+
+@pytest.mark.parametrize("which", ["A", "B"])
+@pytest.mark.parametrize("variant", ["corrected", "published"])
+def test_each_control_reruns_all_it_changes(which, variant):
+    # Each slider reruns only some fragments (issue 14, section 7): the page after each move must be the page
+    # of a full run (tests.conftest.move), for both models, for setup A and for setup B overlaid.
+    at = app(PAGE)
+    at.session_state["edit_target"], at.session_state["compare"] = which, True
+    at.run()
+    at.radio(key="acc_variant").set_value(variant).run()
+    move(at, "slider", f"acc_rear.{which}", 41)   # a setup's first edit renames it: the whole page reruns
+    sfx = "_pub" if variant == "published" else ""
+    moves = [("slider", "acc_gear", 2), ("slider", f"acc_front.{which}", 14), ("slider", f"acc_primary.{which}", 1.9),
+             ("slider", f"acc_mass{sfx}.{which}", 250.0), ("slider", f"acc_cda.{which}", 0.4),
+             ("slider", f"acc_cgh{sfx}.{which}", 0.55), ("slider", f"acc_cgb{sfx}.{which}", 0.6),
+             ("radio", "acc_view", "B - A: time difference")]
+    for kind, key, value in moves:
+        move(at, kind, key, value)
+    at.toggle(key="acc_options").set_value(True).run()
+    for kind, key, value in [("slider", "acc_launch", 7000), ("slider", "acc_shift_time", 0.2),
+                             ("slider", "acc_mu", 1.0), ("checkbox", "acc_rev", False),
+                             ("checkbox", "acc_losses", False), ("checkbox", "acc_wheelie", False),
+                             ("checkbox", "acc_consistent", False)]:
+        move(at, kind, key, value)

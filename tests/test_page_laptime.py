@@ -64,15 +64,13 @@ def test_defaults_match_the_core_and_the_cli():
 
 def test_sliders_edit_the_setup_and_the_options_change_the_lap():
     at = app(PAGE)
-    at.slider(key="lap_rear.A").set_value(44).run()
-    no_exception(at)
+    move(at, "slider", "lap_rear.A", 44)
     assert at.session_state["setup_A"].transmission.rear_sprocket == 44
     track = tracks.load_track("sepang", "race")
     s44 = dataclasses.replace(S, transmission=dataclasses.replace(S.transmission, rear_sprocket=44))
     assert lap_time_text(lap(s44, track).lap_time) in trace(chart(at, "lap_speed"), "A: ")["name"]
-    at.slider(key="lap_mu").set_value(1.0).run()
-    at.slider(key="lap_lean").set_value(50.0).run()
-    no_exception(at)
+    move(at, "slider", "lap_mu", 1.0)
+    move(at, "slider", "lap_lean", 50.0)
     slow = lap(s44, track, LapOptions(friction_coefficient=1.0, lean_limit=math.radians(50.0)))
     assert table(at).loc["lap time (m:s)", "A"] == lap_time_text(slow.lap_time)
     assert slow.lap_time > lap(s44, track).lap_time
@@ -105,7 +103,7 @@ def test_setup_b_overlaid_with_the_time_it_gains():
 def test_circuit_line_and_the_map_coloured_by_limit():
     at = app(PAGE)
     at.selectbox(key="lap_track").set_value("brands-hatch").run()
-    at.radio(key="lap_line").set_value("centre").run()
+    move(at, "radio", "lap_line", "centre")
     at.radio(key="lap_view").set_value("limit").run()
     no_exception(at)
     ref = lap(S, tracks.load_track("brands-hatch", "centre"))
@@ -165,3 +163,18 @@ def test_cached_lap_carries_its_setups_name():
     b = cached_lap.lap_of(dataclasses.replace(S, name="other"), track, LapOptions())
     assert (a.setup_name, b.setup_name) == (S.name, "other")
     assert a.lap_time == b.lap_time == lap(S, track).lap_time
+
+
+@pytest.mark.parametrize("which", ["A", "B"])
+def test_each_control_reruns_all_it_changes(which):
+    # Each control reruns only the lap (issue 14, section 7): the page after each move must be the page of a
+    # full run (tests.conftest.move), for setup A and for setup B overlaid.
+    at = app(PAGE)
+    at.session_state["edit_target"], at.session_state["compare"] = which, True
+    at.run()
+    move(at, "slider", f"lap_rear.{which}", 42)   # a setup's first edit renames it: the whole page reruns
+    for kind, key, value in [("slider", f"lap_front.{which}", 14), ("slider", f"lap_mass.{which}", 230.0),
+                             ("slider", f"lap_cda.{which}", 0.4), ("slider", f"lap_cgh.{which}", 0.6),
+                             ("slider", "lap_mu", 1.1), ("slider", "lap_lean", 60.0), ("radio", "lap_line", "centre"),
+                             ("radio", "lap_view", "limit")]:
+        move(at, kind, key, value)
