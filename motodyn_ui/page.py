@@ -1,11 +1,18 @@
 """Pieces every page uses: the header, metric tables, CSV downloads.
 
+Partial reruns: on the acceleration, gearing, cornering and lap time pages, the outputs live
+in keyed fragments (``@st.fragment(key=...)``) and the controls outside them; each control's callback reruns
+only the fragments that show what it changes (:func:`motodyn_ui.state.rerun_only`). A full
+rerun re-renders, and marks stale, every element of the page and the sidebar; a partial one
+touches only the redrawn section, and the control being moved is not re-rendered at all.
+A setup's first edit (its rename to "... (edited)", shown in the sidebar and file names)
+and a refused edit still rerun the whole page. tests.conftest.move checks, control by
+control, that the page after a partial rerun is the page of a full run.
+
 Charts first: Streamlit sends each element to the browser when the script reaches it, and
-the browser redraws elements in that order. A page with charts therefore lays out empty
-containers first, reads its controls' values (:func:`motodyn_ui.state.value`; a moved
-widget's value is in the session before the rerun), draws the charts, and only then the
-controls and tables into the containers above and beside them. A slider's move then
-reaches its chart without waiting for the page's other elements to be redrawn.
+the browser redraws elements in that order. Within a page or fragment, a chart is drawn before the
+notes and tables above or beside it (into containers laid out first), its inputs read from
+the session (:func:`motodyn_ui.state.value`: a moved widget's value is there before the rerun).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 import dataclasses
 
 from motodyn_core import ducati_848
-from tests.conftest import ROOT, app, no_exception
+from tests.conftest import ROOT, app, no_exception, move
 
 
 def _with(which_setup, **sections):
@@ -48,7 +48,7 @@ def test_slider_edit_names_the_setup_edited():
     no_exception(at)
     a = at.session_state["setup_A"]
     assert a.transmission.front_sprocket == 14 and a.name == "Ducati 848 (thesis) (edited)"
-    at.slider(key="acc_front.A").set_value(16).run()
+    move(at, "slider", "acc_front.A", 16)   # a partial rerun: the sidebar kept (tests.conftest.move)
     assert at.session_state["setup_A"].name == "Ducati 848 (thesis) (edited)"     # once, not twice
     assert at.session_state["setup_B"].name == "Ducati 848 (thesis)"
     assert "**A**: Ducati 848 (thesis) (edited)" in " ".join(c.value for c in at.sidebar.caption)
