@@ -256,10 +256,7 @@ def _cmd_brake(args) -> str:
                            "deceleration_ms2": float(run.deceleration[0]),
                            "friction_coefficient": opts.friction_coefficient,
                            "engine_braking": opts.engine_braking}, indent=2)
-    return tables.to_csv({"time_s": run.time, "speed_kmh": run.speed / tables.KMH,
-                          "deceleration_ms2": run.deceleration, "distance_m": run.distance,
-                          "front_load_N": run.front_load, "rear_load_N": run.rear_load,
-                          "limit": run.limit}).rstrip("\n")
+    return tables.to_csv(tables.brake_columns(run)).rstrip("\n")
 
 
 def _lap_track(args):
@@ -295,11 +292,7 @@ def _cmd_lap(args) -> str:
                            "min_speed_kmh": res.min_speed / tables.KMH, "track_length_m": res.length,
                            "step_m": res.step, "converged": res.converged, "iterations": res.iterations},
                           indent=2)
-    return tables.to_csv({"distance_m": res.distance, "speed_kmh": res.speed / tables.KMH, "gear": res.gear,
-                          "engine_rpm": res.engine_speed / RPM, "lean_deg": np.degrees(res.lean),
-                          "long_accel_ms2": res.long_accel, "lat_accel_ms2": res.lat_accel,
-                          "limit": res.limit, "time_s": res.time,
-                          "curvature_1pm": res.curvature}).rstrip("\n")
+    return tables.to_csv(tables.lap_columns(res)).rstrip("\n")
 
 
 def _bool_flag(p, name: str, dest: str, help_on: str) -> None:

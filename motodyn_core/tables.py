@@ -16,7 +16,8 @@ from .turning import TurningResult
 from .units import KMH, RPM
 
 __all__ = ["acceleration_columns", "turning_columns", "gearing_columns", "metrics_record",
-           "stability_columns", "stability_record", "response_columns", "mode_shape_columns",
+           "stability_columns", "stability_record", "response_columns", "mode_shape_columns", "lap_columns",
+           "brake_columns",
            "to_csv", "KMH"]
 
 
@@ -241,6 +242,31 @@ def response_columns(res) -> dict:
         "steer_torque_Nm": res.steer_torque,
         "yaw_deg": res.yaw * deg,
     }
+
+
+def lap_columns(res) -> dict:
+    """A lap's traces, station by station (``python -m motodyn_core lap`` and the lap page's CSV).
+
+    Parameters
+    ----------
+    res : motodyn_core.laptime.Lap
+    """
+    return {"distance_m": res.distance, "speed_kmh": res.speed / KMH, "gear": res.gear,
+            "engine_rpm": res.engine_speed / RPM, "lean_deg": np.degrees(res.lean),
+            "long_accel_ms2": res.long_accel, "lat_accel_ms2": res.lat_accel, "limit": res.limit,
+            "time_s": res.time, "curvature_1pm": res.curvature}
+
+
+def brake_columns(run) -> dict:
+    """A braking run's time series (``python -m motodyn_core brake`` and the braking page's CSV).
+
+    Parameters
+    ----------
+    run : motodyn_core.braking.BrakeRun
+    """
+    return {"time_s": run.time, "speed_kmh": run.speed / KMH, "deceleration_ms2": run.deceleration,
+            "distance_m": run.distance, "front_load_N": run.front_load, "rear_load_N": run.rear_load,
+            "limit": run.limit}
 
 
 def mode_shape_columns(shapes: dict) -> dict:

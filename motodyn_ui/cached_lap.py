@@ -1,4 +1,4 @@
-"""Cached lap-time calls, shared by all sessions, and the lap and braking pages' CSV columns.
+"""Cached lap-time calls, shared by all sessions (their CSV columns are motodyn_core.tables').
 
 Cached only where measured slow on this project's 2-core machine (idle to heavily loaded): one
 lap (15-150 ms), the g-g envelope at three speeds (5-30 ms) and the sprocket grid scored by lap
@@ -18,11 +18,8 @@ import numpy as np
 import streamlit as st
 
 from motodyn_core import Setup
-from motodyn_core.braking import BrakeRun
 from motodyn_core.envelope import EnvelopeOptions, gg_envelope
 from motodyn_core.laptime import Lap, LapOptions, lap, lap_times_for_sprockets
-from motodyn_core.setup import RPM
-from motodyn_core.tables import KMH
 from motodyn_core.tracks import Track, track_from_csv
 
 
@@ -77,18 +74,3 @@ def sprocket_grid_lap_time(setup: Setup, track: Track, fronts: tuple, rears: tup
     times = lap_times_for_sprockets(setup, track, f, r, options)
     front, rear = np.meshgrid(f, r, indexing="ij")
     return {"front": front, "rear": rear, "lap_time": times}
-
-
-def lap_columns(res: Lap) -> dict:
-    """The lap's traces with the column names of ``python -m motodyn_core lap``."""
-    return {"distance_m": res.distance, "speed_kmh": res.speed / KMH, "gear": res.gear,
-            "engine_rpm": res.engine_speed / RPM, "lean_deg": np.degrees(res.lean),
-            "long_accel_ms2": res.long_accel, "lat_accel_ms2": res.lat_accel, "limit": res.limit,
-            "time_s": res.time, "curvature_1pm": res.curvature}
-
-
-def brake_columns(run: BrakeRun) -> dict:
-    """A braking run with the column names of ``python -m motodyn_core brake``."""
-    return {"time_s": run.time, "speed_kmh": run.speed / KMH, "deceleration_ms2": run.deceleration,
-            "distance_m": run.distance, "front_load_N": run.front_load, "rear_load_N": run.rear_load,
-            "limit": run.limit}

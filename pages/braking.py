@@ -4,8 +4,8 @@ import streamlit as st
 
 from motodyn_core import ValidationError
 from motodyn_core.braking import BrakeOptions, brake
-from motodyn_core.tables import KMH
-from motodyn_ui import cached_lap, figures_lap, page, plot, state
+from motodyn_core.tables import KMH, brake_columns
+from motodyn_ui import figures_lap, page, plot, state
 
 page.header("Braking", "As hard as the tyres allow, in a straight line on a flat road: both brakes with an ideal "
                        "balance, or the front brake alone; limited by grip or by the rear wheel lifting (stoppie). "
@@ -70,5 +70,5 @@ if runs:
     for (lab, front), run in runs.items():
         tag = "front-only" if front else "both"
         page.csv_download(f"Download stop {lab}, {'front brake only' if front else 'both brakes'} (CSV)",
-                          lambda run=run: cached_lap.brake_columns(run), what="braking", variant=tag,
+                          lambda run=run: brake_columns(run), what="braking", variant=tag,
                           setup_name=state.get(lab).name, key=f"brake_csv_{lab}_{tag}")

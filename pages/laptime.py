@@ -7,6 +7,7 @@ import streamlit as st
 
 from motodyn_core import ValidationError, tracks
 from motodyn_core.laptime import LapOptions
+from motodyn_core.tables import lap_columns
 from motodyn_core.units import KMH
 from motodyn_ui import cached_lap, figures_lap, page, plot, state
 
@@ -107,7 +108,7 @@ def lap():
         st.table(page.compare_table({lab: figures_lap.summary_record(r) | figures_lap.sector_record(r)
                                      for lab, r in laps.items()}, figures_lap.SUMMARY_LABELS))
         for lab, res in laps.items():
-            page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: cached_lap.lap_columns(res),
+            page.csv_download(f"Download lap {lab} (CSV)", lambda res=res: lap_columns(res),
                               what="lap", variant=what, setup_name=setups[lab].name,
                               key=f"lap_csv_{lab}")
     if circuit != CUSTOM:

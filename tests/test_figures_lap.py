@@ -15,7 +15,7 @@ from motodyn_core.envelope import gg_envelope
 from motodyn_core.laptime import LIMITS, lap
 from motodyn_core.tracks import load_track
 from motodyn_ui import figures_lap
-from motodyn_ui.cached_lap import brake_columns, lap_columns
+from motodyn_core.tables import brake_columns, lap_columns
 
 S = ducati_848()
 S_B = dataclasses.replace(S, transmission=dataclasses.replace(S.transmission, rear_sprocket=44))
