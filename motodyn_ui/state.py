@@ -128,7 +128,8 @@ def _apply(which: str, path: str, wkey: str, to_si: Callable[[Any], Any], reruns
 
 
 def _rerun_app(reruns: tuple[str, ...]) -> None:
-    # A widget inside a fragment reruns only its fragment unless its callback asks for more.
+    # The rename and the refusal show outside the page's fragments; a widget inside a fragment
+    # would otherwise rerun that fragment alone.
     if reruns:
         st.rerun()
 
