@@ -9,7 +9,7 @@ import pytest
 from motodyn_core import ducati_848, sharp, whipple
 from motodyn_core import stability as stab
 from motodyn_core.tables import KMH, response_columns, stability_columns, to_csv
-from tests.conftest import app, chart, download, no_exception, trace
+from tests.conftest import app, chart, download, no_exception, trace, move
 
 PAGE = "pages/stability.py"
 SHAPES, RESPONSE = "Mode shapes", "Response to a push on the handlebar"
@@ -116,9 +116,9 @@ def test_sliders_edit_the_setup():
     no_exception(at)
     assert at.session_state["setup_A"].chassis.steering_damping == 9.0
     assert float(table(at)["wobble becomes unstable at (km/h)"]["A"]) > float(before) + 5
-    at.slider(key="stab_caster.A").set_value(24.0).run()
-    at.slider(key="stab_relax_f.A").set_value(0.3).run()
-    at.slider(key="stab_rear_cg.A").set_value(0.55).run()
+    move(at, "slider", "stab_caster.A", 24.0)
+    move(at, "slider", "stab_relax_f.A", 0.3)
+    move(at, "slider", "stab_rear_cg.A", 0.55)
     no_exception(at)
     c = at.session_state["setup_A"].chassis
     assert (math.degrees(c.caster), c.front_relaxation_length, c.rear_cg_from_rear) == pytest.approx((24.0, 0.3, 0.55))
@@ -195,3 +195,23 @@ def test_table_crossings_are_the_core_critical_speeds(damping, caster_deg, relax
         assert (got[name] is None) == (want is None)
         if want is not None:
             assert got[name] == pytest.approx(want, abs=1e-6)
+
+
+@pytest.mark.parametrize("which", ["A", "B"])
+@pytest.mark.parametrize("view, own", [
+    ("Root locus and critical speeds", [("stab_motorcycle_range", (10.0, 200.0))]),
+    ("Mode shapes", [("stab_motorcycle_shape_speed", 150.0)]),
+    (RESPONSE, [("stab_motorcycle_resp_speed", 80.0), ("stab_motorcycle_torque", -5.0), ("stab_pulse", 0.4)])])
+def test_each_control_reruns_all_it_changes(which, view, own):
+    # The setup sliders and each view's own sliders rerun only the view (issue 14, section 7): the page after
+    # each move must be the page of a full run (tests.conftest.move), for setup A and for setup B overlaid.
+    at = app(PAGE)
+    at.session_state["edit_target"], at.session_state["compare"] = which, True
+    at.run()
+    at.radio(key="stab_view").set_value(view).run()
+    move(at, "slider", f"stab_damper.{which}", 9.0)   # a setup's first edit renames it: the whole page reruns
+    for key, value in [("stab_caster", 25.0), ("stab_trail", 0.1), ("stab_relax_r", 0.3), ("stab_front_mass", 35.0),
+                       ("stab_front_izz", 0.9)]:
+        move(at, "slider", f"{key}.{which}", value)
+    for key, value in own:
+        move(at, "slider", key, value)
