@@ -96,11 +96,14 @@ def test_big_setup_files_and_deep_nesting():
         setup_from_json(json.dumps(nested)[:60_000])
 
 
-def test_upload_size_is_capped_in_streamlit_config():
+def test_upload_size_is_capped_in_streamlit_config_at_the_cores_largest_file():
     import tomllib
+    from motodyn_core.setup import MAX_JSON_BYTES
+    from motodyn_core.tracks import MAX_CSV_BYTES
     from tests.conftest import ROOT
     cfg = tomllib.loads((ROOT / ".streamlit" / "config.toml").read_text())
-    assert cfg["server"]["maxUploadSize"] == 1
+    # Streamlit's limit is in MiB: a track the core reads is never refused by the upload, nothing larger passes.
+    assert cfg["server"]["maxUploadSize"] * 1024 * 1024 == MAX_CSV_BYTES >= MAX_JSON_BYTES
 
 
 def test_roll_angle_rejects_cg_below_tyre():
