@@ -54,8 +54,8 @@ def steer_sweep(steer: tuple) -> tuple:
 def roll_angle_height() -> float:
     """Setup A's CG height for the roll angle section, to the millimetre its legends give [m].
 
-    The curves are then what the legends say, and a caster or trail step that moves the CG by a
-    hundredth of a millimetre leaves both charts as they are.
+    The curves are then what the legends say, and a caster or trail step, which moves the CG by
+    hundredths of a millimetre, leaves both charts of the section as they are.
     """
     return round(mass_properties(state.get("A")).cg_height, 3)
 
