@@ -36,7 +36,7 @@ def load_upload() -> None:
     st.session_state["_lap_custom"] = (name, data)
 
 
-# The circuit, line and upload rerun the page (they change the controls beside them); every other control
+# The circuit and the upload rerun the page (they change the controls beside them); every other control
 # reruns only the lap's fragment (state.rerun_only): the sidebar, the controls and the header stay as they are.
 LAP = "laptime_lap"
 
