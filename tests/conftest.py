@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import base64
+import contextlib
+import io
 import json
 import pathlib
 
@@ -108,6 +110,16 @@ def app(page: str = "app.py"):
 
     at = AppTest.from_file(str(ROOT / page), default_timeout=60)
     return at.run()
+
+
+def cli_out(*argv) -> str:
+    """What ``python -m motodyn_core *argv`` prints, asserting that it exits 0."""
+    from motodyn_core import cli
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert cli.main(list(argv)) == 0
+    return out.getvalue()
 
 
 def download(at, key: str) -> str:

@@ -1,24 +1,15 @@
 """AppTest: the Braking page (issue 13)."""
 
-import contextlib
 import dataclasses
-import io
 
 import pytest
 
-from motodyn_core import cli, ducati_848, mass_properties
+from motodyn_core import ducati_848, mass_properties
 from motodyn_core.braking import BrakeOptions, brake
-from tests.conftest import app, chart, download, no_exception, trace
+from tests.conftest import cli_out, app, chart, download, no_exception, trace
 
 PAGE = "pages/braking.py"
 S = ducati_848()
-
-
-def cli_out(*argv) -> str:
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        assert cli.main(list(argv)) == 0
-    return out.getvalue()
 
 
 def test_defaults_both_brakes_and_front_only_from_100():

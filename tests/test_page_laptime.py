@@ -1,29 +1,20 @@
 """AppTest: the Lap time page (issue 13)."""
 
-import contextlib
 import dataclasses
-import io
 import math
 
 import numpy as np
 import pytest
 
-from motodyn_core import cli, ducati_848, tracks
+from motodyn_core import ducati_848, tracks
 from motodyn_core.laptime import LapOptions, lap
 from motodyn_ui import cached_lap
 from motodyn_ui.figures import decimate
 from motodyn_ui.figures_lap import DISTANCE_POINTS, LIMIT_NAMES, lap_time_text
-from tests.conftest import ROOT, app, chart, download, no_exception, trace, move
+from tests.conftest import cli_out, ROOT, app, chart, download, no_exception, trace, move
 
 PAGE = "pages/laptime.py"
 S = ducati_848()
-
-
-def cli_out(*argv) -> str:
-    out = io.StringIO()
-    with contextlib.redirect_stdout(out):
-        assert cli.main(list(argv)) == 0
-    return out.getvalue()
 
 
 def table(at):
