@@ -1,6 +1,6 @@
 """Pieces every page uses: the header, metric tables, CSV downloads.
 
-Partial reruns: on the acceleration, gearing, cornering and lap time pages, the outputs live
+Partial reruns: on the acceleration, gearing, cornering, stability and lap time pages, the outputs live
 in keyed fragments (``@st.fragment(key=...)``) and the controls outside them; each control's callback reruns
 only the fragments that show what it changes (:func:`motodyn_ui.state.rerun_only`). A full
 rerun re-renders, and marks stale, every element of the page and the sidebar; a partial one

@@ -123,6 +123,7 @@ def _apply(which: str, path: str, wkey: str, to_si: Callable[[Any], Any], reruns
         new = dataclasses.replace(new, name=edited_name(old.name))
     put(which, new, from_widget=True)
     if reruns and new.name == old.name:
+        sync_query_params()   # app.py writes the address after a full run only
         rerun_only(reruns)
     _rerun_app(reruns)
 
@@ -135,15 +136,13 @@ def _rerun_app(reruns: tuple[str, ...]) -> None:
 
 
 def rerun_only(parts: tuple[str, ...]) -> None:
-    """From a widget's callback: rerun only the page's fragments ``parts``, and update the address.
+    """From a widget's callback: rerun only the page's fragments ``parts``.
 
     ``parts`` are keys of ``@st.fragment(key=...)`` on the page. What lies outside them (the
     header, the sidebar, the page's other sections) is left as it is, and so is its place in the
     browser: a full rerun re-renders, and marks stale, every element of the page and the sidebar,
     which on the gearing page took more browser time than the redrawn chart (python -m bench).
-    app.py writes the setups into the address after a full run only, so it is written here.
     """
-    sync_query_params()
     st.rerun(list(parts))
 
 
